@@ -1,42 +1,27 @@
-"""The one range check of the project: a bad value raises ValueError naming it and its range."""
+"""Range and choice checks for values that are not ROS parameters (constructor arguments, CLI options).
+
+Both use the parameter schema's :class:`~shipvib_common.schema.Spec`, so a bad value is
+reported exactly as a bad parameter is: ConfigError "name must be in [low, high] unit, got value".
+"""
 
 from __future__ import annotations
 
-import math
+from shipvib_common.schema import Spec
 
 
-def check_range(
-    name: str,
-    value: float,
-    low: float,
-    high: float,
-    unit: str = "",
-    *,
-    low_open: bool = False,
-    high_open: bool = False,
-) -> float:
-    """Return ``value`` as a float, or raise ValueError "name must be in [low, high] unit, got value".
+def check_range(name: str, value: float, low: float, high: float, unit: str = "", *,
+                low_open: bool = False, high_open: bool = False) -> float:
+    """Return ``value`` as a float, or raise ConfigError "name must be in [low, high] unit, got value".
 
-    ``low_open``/``high_open`` exclude the bound; NaN and infinities (unless a bound is
-    infinite and closed) are refused.
+    ``low_open``/``high_open`` exclude the bound; NaN is refused, and so is an infinity unless a
+    closed bound is infinite.
     """
-    v = float(value)
-    above = v > low if low_open else v >= low
-    below = v < high if high_open else v <= high
-    if math.isnan(v) or not (above and below):
-        lb = "(" if low_open else "["
-        rb = ")" if high_open else "]"
-        unit_text = f" {unit}" if unit else ""
-        raise ValueError(f"{name} must be in {lb}{low:g}, {high:g}{rb}{unit_text}, got {value!r}")
-    return v
+    return Spec(float, "", unit, low, high, low_open, high_open).check(name, value)
 
 
 def check_choice(name: str, value: object, choices: tuple[str, ...]) -> str:
-    """Return the canonical form of ``value`` (lower case, ``_`` -> ``-``) if it is one of ``choices``.
+    """The canonical form of ``value`` (lower case, ``_`` -> ``-``) if it is one of ``choices``.
 
-    Otherwise raise ValueError "name must be one of a, b, c, got value".
+    Otherwise ConfigError "name must be one of a, b, c, got value".
     """
-    key = str(value).strip().lower().replace("_", "-")
-    if key not in choices:
-        raise ValueError(f"{name} must be one of {', '.join(choices)}, got {value!r}")
-    return key
+    return Spec(str, "", choices=tuple(choices)).check(name, str(value))

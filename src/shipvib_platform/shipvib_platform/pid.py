@@ -20,39 +20,21 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from shipvib_common.configuration import param
-from shipvib_common.validation import check_range
+from shipvib_common.schema import Config, param
 
 
 @dataclass(frozen=True)
-class PidGains:
+class PidGains(Config):
     """PID gains per leg (seed sec. 3.3) and force saturation.
 
-    Parameters
-    ----------
-    kp_n_per_m : N/m
-        Proportional gain (seed: 5e4).
-    ki_n_per_m_s : N/(m s)
-        Integral gain (seed: 2e4).
-    kd_n_s_per_m : N s/m
-        Derivative gain (seed: 4e3).
-    max_force_n : N
-        Force limit of one leg. Not published for the eMotion-1500; default 5e4 N, a generous
-        bound (the static leg load at full payload is about 7.3 kN) so saturation only acts on
-        gross errors.
+    ``max_force_n``: not published for the eMotion-1500; default 5e4 N, a generous bound (the
+    static leg load at full payload is about 7.3 kN) so saturation only acts on gross errors.
     """
 
-    kp_n_per_m: float = param(5.0e4, 'proportional gain per leg [N/m] (seed: 5e4); allowed: in [0, 1e9] N/m')
-    ki_n_per_m_s: float = param(2.0e4, 'integral gain per leg [N/(m s)] (seed: 2e4); allowed: in [0, 1e9] N/(m s)')
-    kd_n_s_per_m: float = param(4.0e3, 'derivative gain per leg [N s/m] (seed: 4e3); allowed: in [0, 1e9] N s/m')
-    max_force_n: float = param(5.0e4, 'force limit of one leg [N]; allowed: in (0, 1e9] N')
-
-    def __post_init__(self) -> None:
-        """Validate every field."""
-        for name, unit in (("kp_n_per_m", "N/m"), ("ki_n_per_m_s", "N/(m s)"), ("kd_n_s_per_m", "N s/m")):
-            object.__setattr__(self, name, check_range(name, getattr(self, name), 0.0, 1e9, unit))
-        object.__setattr__(self, "max_force_n",
-                           check_range("max_force_n", self.max_force_n, 0.0, 1e9, "N", low_open=True))
+    kp_n_per_m: float = param(5.0e4, "proportional gain per leg [N/m] (seed: 5e4)", "N/m", low=0.0, high=1e9)
+    ki_n_per_m_s: float = param(2.0e4, "integral gain per leg [N/(m s)] (seed: 2e4)", "N/(m s)", low=0.0, high=1e9)
+    kd_n_s_per_m: float = param(4.0e3, "derivative gain per leg [N s/m] (seed: 4e3)", "N s/m", low=0.0, high=1e9)
+    max_force_n: float = param(5.0e4, "force limit of one leg [N]", "N", low=0.0, high=1e9, low_open=True)
 
 
 class LegPid:

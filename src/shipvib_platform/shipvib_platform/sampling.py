@@ -14,47 +14,36 @@ import dataclasses
 
 import numpy as np
 
-from shipvib_common.configuration import param
 from shipvib_common.constants import STANDARD_GRAVITY_M_S2
-from shipvib_common.validation import check_range
+from shipvib_common.errors import ConfigError
+from shipvib_common.schema import Config, param
 from shipvib_platform.geometry import emotion_1500
 from shipvib_platform.pid import PidGains
 from shipvib_platform.plant import HexapodPlant
 
 
 @dataclasses.dataclass(frozen=True)
-class PlantSettings:
+class PlantSettings(Config):
     """Plant parameters besides the PID gains: set-point and control rates [Hz], payload [kg], bumpless start."""
 
-    sample_rate_hz: float = param(
-        100.0,
-        "rate of the leg set-points [Hz] (shared with the graph through /**)"
-        "; allowed: in [1, 10000] Hz",
-    )
-    control_rate_hz: float = param(
-        1000.0,
-        "internal control and integration rate of the plant [Hz]"
-        "; allowed: in [10, 100000] Hz, a whole multiple of sample_rate_hz",
-    )
-    payload_kg: float = param(0.0, 'payload on the top platform [kg]; allowed: in [0, 1500] kg')
-    preload_integrator: bool = param(True, 'start the PID integrators at the static leg forces (bumpless start)')
-    gravity_m_s2: float = param(
-        STANDARD_GRAVITY_M_S2,
-        "gravity acting on the top platform [m/s^2] (0: diagnostics)"
-        "; allowed: in [0, 100] m/s^2",
-    )
+    sample_rate_hz: float = param(100.0, "rate of the leg set-points [Hz] (shared with the graph through /**)",
+                                  "Hz", low=1.0, high=10_000.0)
+    control_rate_hz: float = param(1000.0, "internal control and integration rate of the plant [Hz]", "Hz",
+                                   low=10.0, high=100_000.0, rule="a whole multiple of sample_rate_hz")
+    payload_kg: float = param(0.0, "payload on the top platform [kg] (eMotion-1500 maximum: 1500 kg)", "kg",
+                              low=0.0, high=1500.0)
+    preload_integrator: bool = param(True, "start the PID integrators at the static leg forces (bumpless start)")
+    gravity_m_s2: float = param(STANDARD_GRAVITY_M_S2, "gravity acting on the top platform [m/s^2] (0: diagnostics)",
+                                "m/s^2", low=0.0, high=100.0)
 
-    def __post_init__(self) -> None:
-        check_range("sample_rate_hz", self.sample_rate_hz, 1.0, 10_000.0, "Hz")
-        check_range("control_rate_hz", self.control_rate_hz, 10.0, 100_000.0, "Hz")
+    def check(self) -> None:
+        """The plant integrates a whole number of control periods per set-point."""
         ratio = self.control_rate_hz / self.sample_rate_hz
         if ratio < 1.0 or abs(ratio - round(ratio)) > 1e-9 * ratio:
-            raise ValueError(
+            raise ConfigError(
                 f"control_rate_hz must be a whole multiple of sample_rate_hz = {self.sample_rate_hz:g} Hz "
                 f"(the plant integrates whole control periods per set-point), got {self.control_rate_hz:g}"
             )
-        check_range("payload_kg", self.payload_kg, 0.0, 1500.0, "kg (eMotion-1500 maximum payload)")
-        check_range("gravity_m_s2", self.gravity_m_s2, 0.0, 100.0, "m/s^2")
 
 
 class SampledPlant:
