@@ -1,4 +1,4 @@
-# shipvib: make run | make test | make build | make bench
+# shipvib: make run | make test | make build | make bench | make docs
 # Every target creates .venv on first use and installs the pinned requirements.
 
 PYTHON ?= python3
@@ -7,14 +7,23 @@ PY     := $(VENV)/bin/python
 PKGS   := shipvib_common shipvib_waves shipvib_ship shipvib_platform shipvib_control
 STAMP  := $(VENV)/.installed
 
-# Scenario overrides for `make run` (see README): CASE=1|2, LEVEL, HS, TP, HEADING (deg), DURATION (s), SEED, MODE,
-# PARAMS (extra parameter files, applied after the case)
+# The variables `make run` takes (README "Recipes"; each maps to a launcher option, `shipvib-run --help`).
+# A variable on the command line that is not listed here is refused, with the closest name.
+RUN_VARS := CASE LEVEL HS TP HEADING SPECTRUM SPREADING DURATION SEED MODE PARAMS
+MAKE_VARS := $(RUN_VARS) PYTHON
+given := $(foreach v,$(.VARIABLES),$(if $(filter command line,$(origin $(v))),$(v)))
+unknown := $(filter-out $(MAKE_VARS),$(given))
+ifneq ($(unknown),)
+$(error unknown variable $(firstword $(unknown))$(shell $(PYTHON) -c 'import difflib, sys; m = difflib.get_close_matches(sys.argv[1], sys.argv[2:], 1); print(f"; did you mean {m[0]}?" if m else "")' $(firstword $(unknown)) $(MAKE_VARS)))
+endif
+
 CASE     ?= 1
 RUN_ARGS  = --case $(CASE) $(if $(LEVEL),--level $(LEVEL)) $(if $(HS),--hs $(HS)) $(if $(TP),--tp $(TP)) \
-            $(if $(HEADING),--heading $(HEADING)) $(if $(DURATION),--duration $(DURATION)) \
+            $(if $(HEADING),--heading $(HEADING)) $(if $(SPECTRUM),--spectrum $(SPECTRUM)) \
+            $(if $(SPREADING),--spreading $(SPREADING)) $(if $(DURATION),--duration $(DURATION)) \
             $(if $(SEED),--seed $(SEED)) $(if $(MODE),--mode $(MODE)) $(foreach f,$(PARAMS),--params $(f))
 
-.PHONY: run test build bench lint venv clean
+.PHONY: run test build bench docs venv clean
 
 venv: $(STAMP)
 
@@ -25,18 +34,26 @@ $(STAMP): requirements.txt $(foreach p,$(PKGS),src/$(p)/setup.py)
 	$(PY) -m pip install --quiet --no-deps --no-build-isolation $(foreach p,$(PKGS),-e src/$(p))
 	touch $(STAMP)
 
+# colcon's output goes to a log file, shown only when the build fails.
 build: $(STAMP)
-	cd ros2_ws && ../$(PY) -m colcon build --base-paths ../src
+	@mkdir -p ros2_ws/log
+	@echo "colcon build of ros2_ws ($(words $(PKGS)) packages; log: ros2_ws/log/colcon-build.txt)"
+	@cd ros2_ws && ../$(PY) -m colcon build --base-paths ../src > log/colcon-build.txt 2>&1 \
+	  || { cat log/colcon-build.txt; echo "colcon build failed"; exit 1; }
 
 run: build
 	./ros2_ws/run_graph.sh $(RUN_ARGS) --report
 
-test: $(STAMP)
+test: build
 	$(PY) -m ruff check .
 	$(PY) -m pytest
 
 bench: $(STAMP)
 	$(PY) bench/run_all.py
+
+# Regenerate the parameter reference from the schema (a test fails when it is out of date).
+docs: $(STAMP)
+	$(PY) -m shipvib_control.graph.parameter_docs > docs/parameters.md
 
 clean:
 	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log

@@ -2,15 +2,17 @@
 
 Each pytest run gets its own ROS domain (one that no participant on the host uses, searched
 from an offset given by the process id, so two runs on one host do not meet) and DDS
-discovery limited to localhost, before anything imports rclpy.
+discovery limited to localhost, before anything imports rclpy. The launcher picks its domain
+the same way (``shipvib_control.graph.domain``).
 """
 
 import os
 
 import pytest
-from ros_domain import free_domain
 
-os.environ["ROS_DOMAIN_ID"] = str(free_domain(1, 50, os.getpid()))  # 1..50; run script 51..100; no-spin 101..150
+from shipvib_control.graph.domain import free_domain
+
+os.environ["ROS_DOMAIN_ID"] = str(free_domain(1, 50, os.getpid()))  # 1..50; processes 51..100; no-spin 101..150
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.pop("ROS_STATIC_PEERS", None)
 

@@ -14,14 +14,14 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "tests" / "support"))
 os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
-from graph_harness import PARAMS, write_overrides  # noqa: E402
+from harness import PARAMS, write_overrides  # noqa: E402
 
-from shipvib_control.bag.inprocess import run_graph_in_process  # noqa: E402
-from shipvib_control.bag.offline import GraphConfig, run_offline  # noqa: E402
+from shipvib_control.graph.inprocess import run_graph_in_process  # noqa: E402
+from shipvib_control.graph.offline import GraphConfig, run_offline  # noqa: E402
 
 
 def main(duration_s: float = 30.0) -> dict:

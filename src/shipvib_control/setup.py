@@ -21,7 +21,8 @@ setup(
             'signal_conditioner = shipvib_control.signal_conditioner:main',
             'recorder = shipvib_control.bag.recorder:main',
             'shipvib-report = shipvib_control.bag.report:main',
-            'shipvib-offline = shipvib_control.bag.offline:main',
+            'shipvib-offline = shipvib_control.graph.offline:main',
+            'shipvib-run = shipvib_control.graph.launcher:main',
         ],
     },
 )

@@ -14,6 +14,8 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
+from shipvib_common.errors import ConfigError, DivergedError
+
 # The spin loop looks at its stop conditions this often [s].
 SPIN_SLICE_S = 0.2
 # Once a node starts to shut down, its process must be gone within this time [s]. A teardown
@@ -47,8 +49,9 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
     """Build the node and spin it until SIGINT, SIGTERM, SIGHUP, external shutdown or its ``done`` future.
 
     A node that finishes on its own (e.g. the recorder once the run is complete) exposes
-    ``done``, an ``rclpy.task.Future``, and may set ``exit_code``. A ``ValueError`` (a bad parameter) is printed as one
-    line and gives exit code 2; a ``FloatingPointError`` (a diverging core) exit code 1.
+    ``done``, an ``rclpy.task.Future``, and may set ``exit_code``. A :class:`ConfigError` (a bad parameter) is
+    printed as one line and gives exit code 2; a :class:`DivergedError` (a model left its domain) exit code 1.
+    Any other exception is a bug: it keeps its traceback.
     Meant as a process's ``main``: from the start of shutdown the process has
     :data:`SHUTDOWN_GRACE_S` to exit before a watchdog ends it.
     """
@@ -69,10 +72,10 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
                 executor.spin_until_future_complete(done, timeout_sec=SPIN_SLICE_S)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except ValueError as err:
+    except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         code = 2
-    except FloatingPointError as err:  # a core refused to go on (e.g. the ship's state diverged)
+    except DivergedError as err:
         print(f"error: {err}", file=sys.stderr)
         code = 1
     finally:

@@ -1,78 +1,66 @@
-"""ROS parameters declared from a validated configuration dataclass, and validated on change.
+"""ROS parameters declared from a configuration dataclass: validated by the schema before rcl sees a range.
 
-Every core keeps its configuration in a dataclass whose ``__post_init__`` raises
-``ValueError`` naming the field and its allowed range. A node calls
-:func:`declare_config` once per dataclass: each field becomes a ROS parameter of the same
-name with the field's default and description; the values from the parameter files are coerced to the
-field's type (``5`` is accepted for a float) and the dataclass is built, so a bad value
-stops the node with that message. Later ``ros2 param set`` calls run the same validation
-in a set-parameters callback; fields not listed as ``live`` are fixed at start-up.
+A node calls :func:`declare_config` once per configuration class. Each field becomes a ROS
+parameter of the same name and default. The start-up values (parameter files, ``-p``) are
+validated by the schema first (``shipvib_common.schema``: its message, naming the parameter and
+what it allows, is the one the user sees); only then does each parameter get its full
+descriptor: the description, the allowed values in words (``additional_constraints``), the
+interval as ``floating_point_range``/``integer_range`` where rcl can express it (closed, the
+"not given" value included), and ``read_only``: the cores are built at start-up, so every
+parameter is fixed for the life of the node (``ros2 param set`` is refused as read-only).
 """
 
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Iterable
 from typing import Any, TypeVar
 
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 
-from shipvib_common.configuration import build_config, field_default
+from shipvib_common.errors import ConfigError
+from shipvib_common.schema import Spec, field_default, spec_of
 
 C = TypeVar("C")
 
 
 def _ros_value(default: Any) -> Any:
-    """The value to declare: tuples become lists; an empty array is declared unset (any array type)."""
+    """The value to declare: tuples become lists; an empty list is declared unset (any array type)."""
     if isinstance(default, (tuple, list)):
         return list(default) or None
     return default
 
 
-def declare_config(
-    node: Node,
-    cls: type[C],
-    live: Iterable[str] = (),
-    on_change: Callable[[C], None] | None = None,
-) -> C:
-    """Declare one ROS parameter per field of ``cls`` and return the validated configuration.
+def descriptor(spec: Spec) -> ParameterDescriptor:
+    """The ROS parameter descriptor of a field: description, constraints, range where rcl has one; read-only."""
+    desc = ParameterDescriptor(description=spec.description, additional_constraints=f"allowed: {spec.allowed}",
+                               dynamic_typing=True, read_only=True)
+    bounds = spec.ros_range()
+    if bounds is not None and spec.kind is int:
+        desc.integer_range = [IntegerRange(from_value=int(bounds[0]), to_value=int(bounds[1]), step=0)]
+    elif bounds is not None:
+        desc.floating_point_range = [FloatingPointRange(from_value=float(bounds[0]), to_value=float(bounds[1]),
+                                                        step=0.0)]
+    return desc
 
-    Raises ValueError (naming the node and the parameter) when the start-up values are invalid.
-    ``live`` fields may be changed later; ``on_change`` then receives the new configuration.
+
+def declare_config(node: Node, cls: type[C]) -> C:
+    """Declare one read-only ROS parameter per field of ``cls`` and return the validated configuration.
+
+    Raises ConfigError (naming the node and the parameter) when a start-up value is not allowed.
     """
-    names = {f.name for f in dataclasses.fields(cls)}
+    fields = dataclasses.fields(cls)
     values = {}
-    for f in dataclasses.fields(cls):
+    for f in fields:
         default = field_default(f)
-        descriptor = ParameterDescriptor(description=f.metadata.get("doc", ""), dynamic_typing=True)
-        value = node.declare_parameter(f.name, _ros_value(default), descriptor).value
-        values[f.name] = default if value is None else value
+        # declared without a range, so that rcl does not refuse a value before the schema names it
+        untyped = ParameterDescriptor(description=spec_of(f).description, dynamic_typing=True)
+        declared = node.declare_parameter(f.name, _ros_value(default), untyped)
+        values[f.name] = default if declared.value is None else declared.value
     try:
-        config = build_config(cls, values)
-    except ValueError as err:
-        raise ValueError(f"{node.get_name()}: {err}") from None
-    state = {"config": config}
-    live_names = set(live)
-
-    def check(params: list[Parameter]) -> SetParametersResult:
-        mine = {p.name: p.value for p in params if p.name in names}
-        if not mine:
-            return SetParametersResult(successful=True)
-        try:
-            candidate = build_config(cls, mine, base=state["config"])
-        except ValueError as err:
-            return SetParametersResult(successful=False, reason=str(err))
-        fixed = sorted(set(mine) - live_names)
-        if fixed:
-            return SetParametersResult(
-                successful=False, reason=f"{', '.join(fixed)} fixed at start-up; restart the node to change"
-            )
-        state["config"] = candidate
-        if on_change is not None:
-            on_change(candidate)
-        return SetParametersResult(successful=True)
-
-    node.add_on_set_parameters_callback(check)
+        config = cls(**values)
+    except ConfigError as err:
+        raise ConfigError(f"{node.get_name()}: {err}") from None
+    for f in fields:
+        node.set_descriptor(f.name, descriptor(spec_of(f)))
     return config

@@ -39,12 +39,3 @@ def pose_of(msg: PoseStamped) -> tuple[np.ndarray, np.ndarray]:
     p = msg.pose.position
     o = msg.pose.orientation
     return np.array([p.x, p.y, p.z]), euler_from_quaternion([o.x, o.y, o.z, o.w])
-
-
-def wire_rpy(rpy_rad: np.ndarray) -> np.ndarray:
-    """The roll-pitch-yaw a receiver decodes after the quaternion round trip of :func:`pose_stamped`.
-
-    The offline runner applies this so that its samples equal the graph's bit for bit.
-    """
-    q = np.array([float(v) for v in quaternion_from_euler(*rpy_rad)])
-    return euler_from_quaternion(q)

@@ -129,3 +129,13 @@ def rotation_angle(rot_a: ArrayLike, rot_b: ArrayLike) -> np.ndarray:
     axis = np.stack([rel[..., 2, 1] - rel[..., 1, 2], rel[..., 0, 2] - rel[..., 2, 0], rel[..., 1, 0] - rel[..., 0, 1]])
     sin = 0.5 * np.linalg.norm(axis, axis=0)
     return np.arctan2(sin, cos)  # atan2: accurate at small angles too, unlike arccos
+
+
+def wire_rpy(rpy_rad: ArrayLike) -> np.ndarray:
+    """The roll-pitch-yaw a receiver decodes after the quaternion round trip of a pose message.
+
+    Poses travel as quaternions (``quaternion_from_euler``, then each component as a Python
+    float); the offline runner applies this so that its samples equal the graph's bit for bit.
+    """
+    q = np.array([float(v) for v in quaternion_from_euler(*rpy_rad)])
+    return euler_from_quaternion(q)

@@ -141,13 +141,13 @@ class Spec:
 
 def param(default: Any, description: str, unit: str = "", *, low: float = -math.inf, high: float = math.inf,
           low_open: bool = False, high_open: bool = False, unset: float | None = None, unset_meaning: str = "",
-          choices: tuple[str, ...] = (), rule: str = "", kind: type | None = None) -> Any:
-    """A configuration field: its default and its :class:`Spec` (the type is the default's).
+          choices: tuple[str, ...] = (), rule: str = "") -> Any:
+    """A configuration field: its default and its :class:`Spec` (the parameter's type is the default's).
 
     Parameters
     ----------
     default : float, int, bool, str or tuple
-        Default value; its type is the parameter's type (``kind`` overrides it).
+        Default value; its type is the parameter's type.
     description : str
         What the parameter means, with its unit in brackets, e.g. "significant wave height Hs [m]".
     unit : str
@@ -161,7 +161,7 @@ def param(default: Any, description: str, unit: str = "", *, low: float = -math.
     rule : str
         A constraint across fields, in words (checked in ``Config.check``).
     """
-    kind = kind or (tuple if isinstance(default, (tuple, list)) else type(default))
+    kind = tuple if isinstance(default, (tuple, list)) else type(default)
     spec = Spec(kind, description, unit, low, high, low_open, high_open, unset, unset_meaning, tuple(choices), rule)
     if kind is tuple:
         return dataclasses.field(default_factory=lambda: tuple(default), metadata={"spec": spec})
@@ -171,6 +171,11 @@ def param(default: Any, description: str, unit: str = "", *, low: float = -math.
 def spec_of(field: dataclasses.Field) -> Spec:
     """The :class:`Spec` of a configuration field."""
     return field.metadata["spec"]
+
+
+def specs(cls: type) -> dict[str, Spec]:
+    """The :class:`Spec` of every field of a configuration class, by name (declaration order)."""
+    return {f.name: spec_of(f) for f in dataclasses.fields(cls)}
 
 
 def field_default(field: dataclasses.Field) -> Any:

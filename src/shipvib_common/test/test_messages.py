@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 from shipvib_common.multiarray import labelled_table, labelled_vector, table_of, vector_of
-from shipvib_common.pose import ns_from_stamp, pose_of, pose_stamped, stamp_from_ns, wire_rpy
+from shipvib_common.pose import ns_from_stamp, pose_of, pose_stamped, stamp_from_ns
+from shipvib_common.rotation import wire_rpy
 
 
 def test_table_round_trip_and_row_major_layout():

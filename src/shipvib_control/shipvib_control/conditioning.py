@@ -20,57 +20,46 @@ import dataclasses
 
 import numpy as np
 
-from shipvib_common.configuration import param
-from shipvib_common.validation import check_range
+from shipvib_common.errors import ConfigError
+from shipvib_common.schema import Config, param
 from shipvib_control.filters import HighPass
 from shipvib_control.limits import soft_limit
 from shipvib_platform.geometry import HexapodGeometry
 from shipvib_platform.kinematics import inverse_kinematics
 
+CUTOFF_RULE = "at most 0.1 * sample_rate_hz"
+
 
 @dataclasses.dataclass(frozen=True)
-class ConditionerConfig:
+class ConditionerConfig(Config):
     """Parameters of the conditioning; units in the names, angles in rad."""
 
-    sample_rate_hz: float = param(
-        100.0,
-        "rate of the ship poses [Hz] (the washout filters are designed for it)"
-        "; allowed: in [1, 10000] Hz",
-    )
-    xy_scale: float = param(0.05, 'scale of surge and sway after washout [-]; allowed: in [0, 1]')
-    xy_cutoff_hz: float = param(
-        0.05,
-        "washout (2nd-order high-pass) cut-off of surge and sway [Hz]"
-        "; allowed: in [0, 0.1 * sample_rate_hz] Hz",
-    )
-    xy_limit_m: float = param(0.10, 'soft limit of the platform x, y excursion [m]; allowed: in (0, 1] m')
-    z_scale: float = param(0.04, 'scale of heave after washout [-]; allowed: in [0, 1]')
-    z_cutoff_hz: float = param(0.02, 'washout cut-off of heave [Hz]; allowed: in [0, 0.1 * sample_rate_hz] Hz')
-    z_limit_m: float = param(
-        0.20,
-        "soft limit of the platform heave about the neutral height [m]"
-        "; allowed: in (0, 1] m",
-    )
-    angle_scale: float = param(1.0, 'scale of roll, pitch and yaw [-]; allowed: in [0, 1]')
-    yaw_cutoff_hz: float = param(
-        0.02,
-        "washout cut-off of yaw [Hz] (roll and pitch are not washed out)"
-        "; allowed: in [0, 0.1 * sample_rate_hz] Hz",
-    )
-    angle_limit_rad: float = param(0.26, 'soft limit of roll, pitch and yaw [rad]; allowed: in (0, 0.6] rad')
-    knee: float = param(0.8, 'fraction of a limit up to which the signal passes unchanged [-]; allowed: in (0, 1)')
+    sample_rate_hz: float = param(100.0, "rate of the ship poses [Hz] (the washout filters are designed for it)",
+                                  "Hz", low=1.0, high=10_000.0)
+    xy_scale: float = param(0.05, "scale of surge and sway after washout [-]", low=0.0, high=1.0)
+    xy_cutoff_hz: float = param(0.05, "washout (2nd-order high-pass) cut-off of surge and sway [Hz]", "Hz",
+                                low=0.0, rule=CUTOFF_RULE)
+    xy_limit_m: float = param(0.10, "soft limit of the platform x, y excursion [m]", "m", low=0.0, high=1.0,
+                              low_open=True)
+    z_scale: float = param(0.04, "scale of heave after washout [-]", low=0.0, high=1.0)
+    z_cutoff_hz: float = param(0.02, "washout cut-off of heave [Hz]", "Hz", low=0.0, rule=CUTOFF_RULE)
+    z_limit_m: float = param(0.20, "soft limit of the platform heave about the neutral height [m]", "m", low=0.0,
+                             high=1.0, low_open=True)
+    angle_scale: float = param(1.0, "scale of roll, pitch and yaw [-]", low=0.0, high=1.0)
+    yaw_cutoff_hz: float = param(0.02, "washout cut-off of yaw [Hz] (roll and pitch are not washed out)", "Hz",
+                                 low=0.0, rule=CUTOFF_RULE)
+    angle_limit_rad: float = param(0.26, "soft limit of roll, pitch and yaw [rad]", "rad", low=0.0, high=0.6,
+                                   low_open=True)
+    knee: float = param(0.8, "fraction of a limit up to which the signal passes unchanged [-]", low=0.0, high=1.0,
+                        low_open=True, high_open=True)
 
-    def __post_init__(self) -> None:
-        rate = self.sample_rate_hz
-        check_range("sample_rate_hz", rate, 1.0, 10_000.0, "Hz")
-        for name in ("xy_scale", "z_scale", "angle_scale"):
-            check_range(name, getattr(self, name), 0.0, 1.0)
+    def check(self) -> None:
+        """A washout cut-off well below the Nyquist frequency (a tenth of the sample rate)."""
         for name in ("xy_cutoff_hz", "z_cutoff_hz", "yaw_cutoff_hz"):
-            check_range(name, getattr(self, name), 0.0, 0.1 * rate, "Hz")
-        check_range("xy_limit_m", self.xy_limit_m, 0.0, 1.0, "m", low_open=True)
-        check_range("z_limit_m", self.z_limit_m, 0.0, 1.0, "m", low_open=True)
-        check_range("angle_limit_rad", self.angle_limit_rad, 0.0, 0.6, "rad", low_open=True)
-        check_range("knee", self.knee, 0.0, 1.0, low_open=True, high_open=True)
+            value = getattr(self, name)
+            if value > 0.1 * self.sample_rate_hz:
+                raise ConfigError(f"{name} must be at most 0.1 * sample_rate_hz = {0.1 * self.sample_rate_hz:g} Hz, "
+                                  f"got {value!r}")
 
 
 class Conditioner:

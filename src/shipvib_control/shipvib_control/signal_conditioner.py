@@ -12,6 +12,7 @@ from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray
 
 from shipvib_common import contract
+from shipvib_common.manifest import node_name
 from shipvib_common.multiarray import labelled_vector
 from shipvib_common.node_main import run_node
 from shipvib_common.parameters import declare_config
@@ -25,7 +26,7 @@ class SignalConditioner(Node):
     """Wiring: ship pose in, conditioned reference and IK leg set-points out."""
 
     def __init__(self, **node_kwargs) -> None:
-        super().__init__("signal_conditioner", **node_kwargs)
+        super().__init__(node_name(__name__), **node_kwargs)
         config = declare_config(self, ConditionerConfig)
         self.core = Conditioner(config, emotion_1500().geometry)
         self.period_ns = round(1e9 / config.sample_rate_hz)

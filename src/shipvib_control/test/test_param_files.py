@@ -5,7 +5,8 @@ from pathlib import Path
 
 import pytest
 
-from shipvib_control.bag.offline import GraphConfig, check_param_files, main
+from shipvib_control.graph.configuration import check_param_files
+from shipvib_control.graph.offline import GraphConfig, main
 
 PARAMS = Path(__file__).resolve().parents[3] / "ros2_ws" / "params"
 

@@ -13,6 +13,7 @@ from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray
 
 from shipvib_common import contract
+from shipvib_common.manifest import node_name
 from shipvib_common.multiarray import labelled_table, vector_of
 from shipvib_common.node_main import run_node
 from shipvib_common.pairing import KthPairer
@@ -27,7 +28,7 @@ class HexapodPlantNode(Node):
     """Wiring: leg set-points in, measured platform pose and leg state out, one per sample."""
 
     def __init__(self, **node_kwargs) -> None:
-        super().__init__("hexapod_plant", **node_kwargs)
+        super().__init__(node_name(__name__), **node_kwargs)
         gains = declare_config(self, PidGains)
         settings = declare_config(self, PlantSettings)
         self.core = build_plant(gains, settings)

@@ -30,6 +30,7 @@ import math
 
 import numpy as np
 
+from shipvib_common.errors import ConfigError
 from shipvib_ship.config import ShipConfig
 
 
@@ -79,7 +80,7 @@ class BoxHull:
         self.gm_l_m = self.kb_m + self.bm_l_m - cfg.kg_m
         if self.gm_t_m <= 0.0 or self.gm_l_m <= 0.0:
             limit = self.kb_m + min(self.bm_t_m, self.bm_l_m)
-            raise ValueError(
+            raise ConfigError(
                 f"kg_m must be < KB + BM_T = {limit:.4g} m for a stable hull (GM_T > 0), got {cfg.kg_m!r}"
             )
         self.z_waterplane_m = self.draft_m - cfg.kg_m

@@ -31,6 +31,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
+from shipvib_common.errors import DivergedError
 from shipvib_common.rotation import euler_rate_matrix, rotation_matrix
 from shipvib_ship.config import ShipConfig
 from shipvib_ship.hull import BoxHull
@@ -231,6 +232,6 @@ class ShipMotion:
             a + h6 * (b1 + 2.0 * (b2 + b3) + b4) for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4, strict=True)
         ]
         if not all(math.isfinite(v) for v in new) or not abs(new[4]) < 0.5 * math.pi:
-            raise FloatingPointError(f"ship state diverged at t = {self._time_s:.3f} s: {new}")
+            raise DivergedError(f"ship state diverged at t = {self._time_s:.3f} s: {new}")
         self._state = new
         self._time_s += h

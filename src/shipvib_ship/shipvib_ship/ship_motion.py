@@ -14,6 +14,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
 
 from shipvib_common import contract
+from shipvib_common.manifest import node_name
 from shipvib_common.multiarray import labelled_table, table_of
 from shipvib_common.node_main import run_node
 from shipvib_common.pairing import KthPairer
@@ -29,7 +30,7 @@ class ShipMotionNode(Node):
     """Wiring: wave samples in, ship CG pose out, one per sample."""
 
     def __init__(self, **node_kwargs) -> None:
-        super().__init__("ship_motion", **node_kwargs)
+        super().__init__(node_name(__name__), **node_kwargs)
         config = declare_config(self, ShipConfig)
         self.core = SampledShip(ShipMotion(config))
         self.pose_pub = self.create_publisher(PoseStamped, contract.SHIP_POSE, DATA_QOS)

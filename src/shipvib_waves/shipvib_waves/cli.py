@@ -19,8 +19,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from shipvib_common.schema import specs
 from shipvib_common.validation import check_range
-from shipvib_waves.config import PARAMETER_RANGES, SeaConfig
+from shipvib_waves.config import SeaConfig
 from shipvib_waves.spectra import SPECTRUM_NAMES
 from shipvib_waves.spreading import SPREADING_NAMES
 from shipvib_waves.synthesis import build_wave_field, frequency_band
@@ -113,8 +114,8 @@ def _write(path: str, header: str, columns: tuple[np.ndarray, ...]) -> None:
 
 def _run_spectrum(args: argparse.Namespace) -> None:
     _check("--n-points", args.n_points, 2, 1_000_000, "", lo_open=False)
-    ef = PARAMETER_RANGES["energy_fraction"]
-    _check("--energy-fraction", args.energy_fraction, ef.min_value, ef.max_value, "", lo_open=False)
+    ef = specs(SeaConfig)["energy_fraction"]
+    _check("--energy-fraction", args.energy_fraction, ef.low, ef.high, "", lo_open=False)
     cfg = _config(args, energy_fraction=args.energy_fraction)
     sea = cfg.resolve()
     lo, hi = frequency_band(cfg, sea)

@@ -14,51 +14,36 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from shipvib_common.configuration import param
-from shipvib_common.validation import check_choice, check_range
+from shipvib_common.errors import ConfigError
+from shipvib_common.schema import Config, param
 
 MODES = ("lockstep", "realtime")
 
 
 @dataclasses.dataclass(frozen=True)
-class RunConfig:
+class RunConfig(Config):
     """Parameters of a run's time base (shared by every node through the /** parameter scope)."""
 
-    mode: str = param(
-        "lockstep",
-        "lockstep (sim time, lossless, as fast as it goes) or realtime (wall-paced)"
-        "; allowed: one of lockstep, realtime",
-    )
-    sample_rate_hz: float = param(
-        100.0,
-        "samples per simulated second [Hz]"
-        "; allowed: in [1, 10000] Hz, dividing 1 s into whole ns",
-    )
-    duration_s: float = param(300.0, 'simulated duration of the run [s]; allowed: in (0, 86400] s, at least 1 period')
-    realtime_factor: float = param(1.0, 'realtime mode: simulated seconds per wall second [-]; allowed: in [0.01, 100]')
-    lockstep_window: int = param(
-        16,
-        "lockstep: samples in flight through the graph (1: strict step by step)"
-        "; allowed: an integer in [1, 50]",
-    )
-    wait_for_recorder: bool = param(
-        False,
-        "start once the recorder latched /shipvib/recorder_ready; in lockstep, keep the window within what "
-        "the recorder holds (/shipvib/recorded)",
-    )
-    run_id: str = param("", 'name of the run (set by run_graph.sh), for the logs')
+    mode: str = param("lockstep", "lockstep (sim time, lossless, as fast as it goes) or realtime (wall-paced)",
+                      choices=MODES)
+    sample_rate_hz: float = param(100.0, "samples per simulated second [Hz]", "Hz", low=1.0, high=10_000.0,
+                                  rule="dividing 1 s into whole ns")
+    duration_s: float = param(300.0, "simulated duration of the run [s]", "s", low=0.0, high=86_400.0, low_open=True,
+                              rule="at least 1 sample period")
+    realtime_factor: float = param(1.0, "realtime mode: simulated seconds per wall second [-]", low=0.01, high=100.0)
+    lockstep_window: int = param(16, "lockstep: samples in flight through the graph (1: strict step by step; at most "
+                                 "half the QoS depth of 100)", low=1, high=50)
+    wait_for_recorder: bool = param(False, "start once the recorder latched /shipvib/recorder_ready; in lockstep, "
+                                    "keep the window within what the recorder holds (/shipvib/recorded)")
+    run_id: str = param("", "name of the run (set by the launcher), for the logs")
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "mode", check_choice("mode", self.mode, MODES))
-        check_range("sample_rate_hz", self.sample_rate_hz, 1.0, 10_000.0, "Hz")
+    def check(self) -> None:
+        """A sample period of whole nanoseconds, and at least two samples."""
         period = 1e9 / self.sample_rate_hz
         if abs(period - round(period)) > 1e-6:
-            raise ValueError(f"sample_rate_hz must divide 1 s into whole nanoseconds, got {self.sample_rate_hz}")
-        check_range("duration_s", self.duration_s, 0.0, 86_400.0, "s", low_open=True)
-        check_range("realtime_factor", self.realtime_factor, 0.01, 100.0)
-        check_range("lockstep_window", self.lockstep_window, 1, 50, "samples (below half the QoS depth of 100)")
+            raise ConfigError(f"sample_rate_hz must divide 1 s into whole nanoseconds, got {self.sample_rate_hz}")
         if self.n_samples < 2:
-            raise ValueError(
+            raise ConfigError(
                 f"duration_s must be at least one sample period, 1 / {self.sample_rate_hz:g} Hz, got {self.duration_s}"
             )
 

@@ -25,6 +25,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, Float64MultiArray, UInt64
 
 from shipvib_common import contract
+from shipvib_common.manifest import node_name
 from shipvib_common.multiarray import labelled_table, table_of
 from shipvib_common.node_main import run_node
 from shipvib_common.parameters import declare_config
@@ -39,7 +40,7 @@ class WaveGenerator(Node):
     """Wiring: hull points in, the run's samples out, paced by what comes back (a :class:`Pacer`)."""
 
     def __init__(self, **node_kwargs) -> None:
-        super().__init__("wave_generator", **node_kwargs)
+        super().__init__(node_name(__name__), **node_kwargs)
         self.sea = declare_config(self, SeaConfig)
         self.run = declare_config(self, RunConfig)
         self.field = build_wave_field(self.sea)

@@ -1,20 +1,14 @@
 """SeaConfig: defaults, resolution and validation messages."""
 
-import dataclasses
 import math
 import re
 
 import pytest
 
-from shipvib_waves.config import PARAMETER_RANGES, SeaConfig
+from shipvib_common.errors import ConfigError
+from shipvib_common.schema import specs
+from shipvib_waves.config import SeaConfig
 from shipvib_waves.spectra import jonswap_gamma_dnv, pierson_moskowitz_peak_period_s
-
-
-def test_parameter_ranges_describe_every_field():
-    fields = [f.name for f in dataclasses.fields(SeaConfig)]
-    assert list(PARAMETER_RANGES) == fields
-    for f in dataclasses.fields(SeaConfig):
-        assert PARAMETER_RANGES[f.name].allowed in f.metadata["doc"]
 
 
 def test_level_fills_what_is_not_given():
@@ -59,11 +53,11 @@ BAD = [
 
 @pytest.mark.parametrize("name, value", BAD)
 def test_bad_values_name_the_parameter_and_range(name, value):
-    with pytest.raises(ValueError) as err:
+    with pytest.raises(ConfigError) as err:
         SeaConfig(**{"hs_m": 2.0, "tp_s": 8.0, name: value})
     msg = str(err.value)
     assert msg.startswith(f"{name} must be ")
-    assert PARAMETER_RANGES[name].allowed in msg
+    assert specs(SeaConfig)[name].allowed in msg
     assert repr(value) in msg or str(value) in msg
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import yaml
 from rosbags.rosbag2 import Reader
 
 from shipvib_common import contract
@@ -37,6 +38,12 @@ def messages(bag: Path) -> dict[str, list]:
     return out
 
 
+def custom_data(bag: Path) -> dict[str, str]:
+    """The bag's ``custom_data`` (rosbag2 metadata, version 9)."""
+    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    return info.get("custom_data") or {}
+
+
 def read_run(bag: Path | str) -> RunRecord:
     """The per-sample signals of a recorded run.
 
@@ -53,6 +60,7 @@ def read_run(bag: Path | str) -> RunRecord:
     if not (np.array_equal(t_ship[:n], t_ref[:n]) and np.array_equal(t_ref[:n], t_plat[:n])):
         raise ValueError(f"bag {bag}: pose stamps of ship, reference and platform do not line up")
     params = msgs.get(contract.RUN_PARAMETERS, [])
+    sea = custom_data(Path(bag)).get("shipvib.sea", "")
     return RunRecord(
         t_ns=t_ship[:n],
         waves=np.array([table_of(m, contract.WAVE_FIELDS) for m in msgs[contract.WAVE_ELEVATION][:n]]),
@@ -65,4 +73,5 @@ def read_run(bag: Path | str) -> RunRecord:
         platform_rpy_rad=plat_rpy[:n],
         leg_state=np.array([table_of(m, contract.LEG_STATE_FIELDS) for m in msgs[contract.LEG_STATE][:n]]),
         parameters=params[0].data if params else "",
+        sea=sea,
     )

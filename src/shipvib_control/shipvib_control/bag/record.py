@@ -28,7 +28,9 @@ class RunRecord:
     leg_state : (N, 3, 6)
         /platform/leg_state rows (length [m], velocity [m/s], force [N]) per leg.
     parameters : str
-        The run's parameter files (YAML text) as stored in the bag; "" offline.
+        Every node's parameters as the run resolved them (a parameter file) as stored in the bag; "" offline.
+    sea : str
+        The sea of the run in one line (``SeaConfig.describe``); "" if unknown.
     """
 
     t_ns: np.ndarray
@@ -42,6 +44,7 @@ class RunRecord:
     platform_rpy_rad: np.ndarray
     leg_state: np.ndarray
     parameters: str = ""
+    sea: str = ""
 
     @property
     def t_s(self) -> np.ndarray:
@@ -54,4 +57,4 @@ class RunRecord:
 
     def signals(self) -> dict[str, np.ndarray]:
         """Every per-sample array by name (for comparisons)."""
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "parameters"}
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name not in ("parameters", "sea")}

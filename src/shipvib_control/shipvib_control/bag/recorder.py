@@ -1,8 +1,10 @@
 """Node ``recorder``: every shipvib topic, unchanged, into a rosbag2 MCAP bag.
 
 Subscribes raw (serialized) to the seven contract topics and the run's set-up topics,
-writes them through :class:`BagSink`, and stores the run's parameter files in the bag
-(metadata ``custom_data`` and the latched topic /shipvib/run_parameters). Once every
+writes them through :class:`BagSink`, and stores the run's parameters in the bag: every
+parameter of every node as resolved from the run's parameter files (a complete parameter file,
+in metadata ``custom_data["shipvib.parameters"]`` and on the latched topic
+/shipvib/run_parameters), the files' names and the sea in one line (``shipvib.sea``). Once every
 subscription has matched a publisher it latches /shipvib/recorder_ready, which the wave
 generator waits for in lockstep. It publishes on /shipvib/recorded how many samples it holds
 on every per-sample topic, so that in lockstep the wave generator never gets further ahead
@@ -25,11 +27,16 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, Float64MultiArray, String, UInt64
 
 from shipvib_common import contract
+from shipvib_common.errors import ConfigError
+from shipvib_common.manifest import node_name
 from shipvib_common.node_main import run_node
+from shipvib_common.param_files import param_file_text
 from shipvib_common.parameters import declare_config
 from shipvib_common.qos import DATA_QOS, LATCHED_QOS
 from shipvib_control.bag.recorder_config import RecorderConfig
 from shipvib_control.bag.sink import BagSink, bag_qos
+from shipvib_control.graph.configuration import check_param_files, config_of, resolved_sections
+from shipvib_waves.config import SeaConfig
 
 MESSAGE_CLASSES = {
     "rosgraph_msgs/msg/Clock": Clock,
@@ -52,18 +59,18 @@ class Recorder(Node):
     """Records the run; completes ``done`` when the bag is closed."""
 
     def __init__(self, **node_kwargs) -> None:
-        super().__init__("recorder", **node_kwargs)
+        super().__init__(node_name(__name__), **node_kwargs)
         cfg = declare_config(self, RecorderConfig)
         path = Path(cfg.bag_path or time.strftime("bags/run-%Y%m%dT%H%M%SZ", time.gmtime()))
         files = [Path(p) for p in cfg.params_files]
-        try:
-            parameters = "".join(f"# {p}\n{p.read_text()}\n" for p in files)
-        except OSError as err:
-            raise ValueError(f"params_files: cannot read {err.filename}: {err.strerror}") from err
+        for f in files:
+            if not f.is_file():
+                raise ConfigError(f"params_files: cannot read {f}: no such file")
+        configs = check_param_files(files)
         try:
             self.sink = BagSink(path, recorded_qos(), stamped_at_zero=LATCHED_TOPICS - {contract.RUN_COMPLETE})
         except (WriterError, OSError) as err:
-            raise ValueError(f"bag_path: cannot create the bag {path}: {err}") from err
+            raise ConfigError(f"bag_path: cannot create the bag {path}: {err}") from err
         self.done = Future()
         self.exit_code = 0
         self._recorded = 0
@@ -81,16 +88,20 @@ class Recorder(Node):
             for topic, kind in contract.TOPIC_TYPES.items()
             if topic != contract.RUN_PARAMETERS
         ]
-        self._store_parameters(files, parameters)
+        self._store_parameters(files, configs)
         self._ready_pub = self.create_publisher(Bool, contract.RECORDER_READY, LATCHED_QOS)
         self._recorded_pub = self.create_publisher(UInt64, contract.RECORDED, DATA_QOS)
         self._ready = False
         self._timer = self.create_timer(0.05, self._poll)
         self.get_logger().info(f"recording to {path}")
 
-    def _store_parameters(self, files: list[Path], text: str) -> None:
+    def _store_parameters(self, files: list[Path], configs: dict[str, tuple]) -> None:
+        """The run's files by name, and every node's parameters as they run (a complete parameter file)."""
+        text = param_file_text(resolved_sections(configs), "every parameter of every node of the run, as resolved "
+                               "from: " + ", ".join(str(p) for p in files))
         self.sink.set_custom_data("shipvib.params_files", ",".join(str(p) for p in files))
         self.sink.set_custom_data("shipvib.parameters", text)
+        self.sink.set_custom_data("shipvib.sea", config_of(configs, SeaConfig).describe())
         self.sink.write(contract.RUN_PARAMETERS, serialize_message(String(data=text)))
 
     def _on_message(self, topic: str, data: bytes) -> None:

@@ -1,24 +1,17 @@
-"""Parameters of the recorder node (kept apart from the node so that the offline runner can check them)."""
+"""Parameters of the recorder node (kept apart from the node so that the checker needs no rclpy)."""
 
 from __future__ import annotations
 
 import dataclasses
 
-from shipvib_common.configuration import param
-from shipvib_common.validation import check_range
+from shipvib_common.schema import Config, param
 
 
-@dataclasses.dataclass
-class RecorderConfig:
+@dataclasses.dataclass(frozen=True)
+class RecorderConfig(Config):
     """Parameters of the recorder node."""
 
-    bag_path: str = param("", 'bag directory to create; empty: bags/run-<UTC time>')
+    bag_path: str = param("", "bag directory to create; empty: bags/run-<UTC time>")
     params_files: tuple = param((), "the run's parameter files, stored in the bag")
-    idle_timeout_s: float = param(
-        10.0,
-        "after run_complete: wall time to wait for missing samples [s]"
-        "; allowed: in (0, 3600] s",
-    )
-
-    def __post_init__(self) -> None:
-        check_range("idle_timeout_s", self.idle_timeout_s, 0.0, 3600.0, "s", low_open=True)
+    idle_timeout_s: float = param(10.0, "after run_complete: wall time to wait for missing samples [s]", "s",
+                                  low=0.0, high=3600.0, low_open=True)

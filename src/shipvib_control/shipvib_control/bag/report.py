@@ -44,6 +44,7 @@ class TrackingStats:
     ship_pitch_max_rad: float
     legs_outside_stroke_samples: int  # samples whose simulated leg lengths leave [l_min, l_max]
     leg_overshoot_max_m: float  # largest distance of a simulated leg length outside the stroke
+    sea: str = ""  # the sea of the run in one line, when the record knows it
 
     def within_seed_bounds(self) -> bool:
         """Whether both maxima are under the seed's 5 cm and 1 deg."""
@@ -67,6 +68,7 @@ def tracking_stats(record: RunRecord, settle_s: float = 30.0) -> TrackingStats:
     lengths = record.leg_state[keep, 0, :]
     overshoot = np.maximum(geometry.min_leg_length_m - lengths, lengths - geometry.max_leg_length_m).max(axis=1)
     return TrackingStats(
+        sea=record.sea,
         settle_s=settle_s,
         samples=int(keep.sum()),
         duration_s=float(record.t_s[-1]),
@@ -120,7 +122,8 @@ def format_summary(stats: TrackingStats) -> str:
     ax = stats.axis_max_abs
     verdict = "within" if stats.within_seed_bounds() else "OUTSIDE"
     return "\n".join(
-        [
+        ([f"sea: {stats.sea}"] if stats.sea else [])
+        + [
             f"samples after settling ({stats.settle_s:g} s of {stats.duration_s:g} s): {stats.samples}",
             f"ship CG: heave range {stats.ship_heave_range_m:.2f} m, max |roll| "
             f"{np.rad2deg(stats.ship_roll_max_rad):.2f} deg, "

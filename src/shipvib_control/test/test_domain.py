@@ -2,7 +2,7 @@
 
 import socket
 
-from ros_domain import RTPS_DOMAIN_GAIN, RTPS_PORT_BASE, bound_udp_ports, domain_in_use, free_domain
+from shipvib_control.graph.domain import RTPS_DOMAIN_GAIN, RTPS_PORT_BASE, bound_udp_ports, domain_in_use, free_domain
 
 
 def test_a_bound_rtps_port_marks_its_domain_in_use_and_free_domain_skips_it():

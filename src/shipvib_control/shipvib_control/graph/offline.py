@@ -10,20 +10,19 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import difflib
 import sys
 import time
+import typing
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from shipvib_common.configuration import config_from_values, node_values, param_file_sections
-from shipvib_common.pose import wire_rpy
+from shipvib_common.errors import ConfigError, DivergedError
+from shipvib_common.rotation import wire_rpy
 from shipvib_control.bag.record import RunRecord
-from shipvib_control.bag.recorder_config import RecorderConfig
 from shipvib_control.conditioning import Conditioner, ConditionerConfig
+from shipvib_control.graph.configuration import check_param_files, config_of
 from shipvib_platform.geometry import emotion_1500
 from shipvib_platform.pid import PidGains
 from shipvib_platform.sampling import PlantSettings, build_plant
@@ -51,71 +50,14 @@ class GraphConfig:
         """Read the configurations from ROS 2 parameter files (as ``--params-file`` would).
 
         Unlike rcl, which ignores a name that no node declares, a misspelt name or node
-        section is refused (see :func:`check_param_files`).
+        section is refused (see ``configuration.check_param_files``).
         """
-        configs = check_param_files(files)
-        return cls(
-            sea=configs[SeaConfig],
-            run=configs[RunConfig],
-            ship=configs[ShipConfig],
-            conditioner=configs[ConditionerConfig],
-            gains=configs[PidGains],
-            plant=configs[PlantSettings],
-        )
+        return cls.from_node_configs(check_param_files(files))
 
-
-#: Parameters every rclpy node declares or reads by itself.
-RCLPY_PARAMETERS = frozenset({"use_sim_time", "start_type_description_service", "qos_overrides"})
-
-
-def node_configs() -> dict[str, tuple[type, ...]]:
-    """The configuration dataclasses each node of the graph declares its parameters from, by node name."""
-    return {
-        "wave_generator": (SeaConfig, RunConfig),
-        "ship_motion": (ShipConfig,),
-        "signal_conditioner": (ConditionerConfig,),
-        "hexapod_plant": (PidGains, PlantSettings),
-        "recorder": (RecorderConfig,),
-    }
-
-
-def node_parameters() -> dict[str, frozenset[str]]:
-    """The parameters each node of the graph declares, by node name (rclpy's own included)."""
-    return {
-        node: RCLPY_PARAMETERS.union(*({f.name for f in dataclasses.fields(c)} for c in classes))
-        for node, classes in node_configs().items()
-    }
-
-
-def check_param_files(files: Iterable[Path | str]) -> dict[type, Any]:
-    """Every node's configuration from the files, by class; ValueError for an unknown name or a bad value.
-
-    A ``/**`` name must be known to at least one node; a node section's names to that node.
-    Building every configuration validates every value.
-    """
-    files = list(files)
-    known = node_parameters()
-    everything = frozenset().union(*known.values())
-    for path in files:
-        for section, names in param_file_sections(Path(path)).items():
-            node = section.lstrip("/")
-            if section != "/**" and node not in known:
-                raise ValueError(f"{path}: unknown node section {section!r}; the graph's nodes: {', '.join(known)}")
-            allowed = everything if section == "/**" else known[node]
-            for name in names:
-                if name not in allowed:
-                    hint = difflib.get_close_matches(name, allowed, n=1)
-                    suggestion = f"; did you mean {hint[0]!r}?" if hint else ""
-                    raise ValueError(f"{path}: {section}: unknown parameter {name!r}{suggestion}")
-    configs = {}
-    for node, classes in node_configs().items():
-        values = node_values(files, node)
-        for cls in classes:
-            try:
-                configs[cls] = config_from_values(cls, values)
-            except ValueError as err:
-                raise ValueError(f"{node}: {err}") from None
-    return configs
+    @classmethod
+    def from_node_configs(cls, configs: dict[str, tuple]) -> GraphConfig:
+        """Pick the cores' configurations out of every node's (``configuration.check_param_files``)."""
+        return cls(**{name: config_of(configs, kind) for name, kind in typing.get_type_hints(cls).items()})
 
 
 def run_offline(config: GraphConfig) -> RunRecord:
@@ -138,6 +80,7 @@ def run_offline(config: GraphConfig) -> RunRecord:
         platform_position_m=np.empty((n, 3)),
         platform_rpy_rad=np.empty((n, 3)),
         leg_state=np.empty((n, 3, 6)),
+        sea=config.sea.describe(),
     )
     for k in range(n):
         t_ns = int(rec.t_ns[k])
@@ -176,10 +119,10 @@ def main(argv: list[str] | None = None) -> int:
         record = run_offline(config)
         wall_s = time.perf_counter() - start
         stats = tracking_stats(record, settling_with_warning(record, args.settle, parser.prog))
-    except (OSError, ValueError) as err:
+    except (OSError, ConfigError) as err:
         print(f"shipvib-offline: {err}", file=sys.stderr)
         return 2
-    except FloatingPointError as err:  # a core refused to go on (the ship's state diverged)
+    except DivergedError as err:
         print(f"shipvib-offline: {err}", file=sys.stderr)
         return 1
     print(format_summary(stats))

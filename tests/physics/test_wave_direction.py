@@ -4,9 +4,9 @@ import dataclasses
 
 import numpy as np
 import pytest
-from graph_harness import PARAMS
+from harness import PARAMS
 
-from shipvib_control.bag.offline import GraphConfig, run_offline
+from shipvib_control.graph.offline import GraphConfig, run_offline
 from shipvib_waves.synthesis import build_wave_field
 
 

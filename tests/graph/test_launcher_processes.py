@@ -1,31 +1,34 @@
-"""The workspace as a user drives it: `make build`, then ros2_ws/run_graph.sh with one process per node."""
+"""The workspace as a user drives it: ros2_ws/run_graph.sh (shipvib-run) with one process per node."""
 
 import os
+import shlex
 import signal
 import subprocess
 import sys
 
 import pytest
-from graph_harness import ROOT
-from ros_domain import free_domain
+from harness import ROOT
 from rosbags.rosbag2 import Reader
 
 from shipvib_common import contract
+from shipvib_common.manifest import GRAPH
+from shipvib_control.graph.domain import free_domain
 
-EXECUTABLES = {
-    "shipvib_waves": ["wave_generator", "shipvib-waves"],
-    "shipvib_ship": ["ship_motion"],
-    "shipvib_platform": ["hexapod_plant"],
-    "shipvib_control": ["signal_conditioner", "recorder", "shipvib-report", "shipvib-offline"],
-}
+pytestmark = pytest.mark.integration
+
+TOOLS = {"shipvib_waves": ["shipvib-waves"], "shipvib_control": ["shipvib-report", "shipvib-offline", "shipvib-run"]}
+EXECUTABLES = {node.package: [] for node in GRAPH}
+for node in GRAPH:
+    EXECUTABLES[node.package].append(node.executable)
+for pkg, tools in TOOLS.items():
+    EXECUTABLES[pkg] += tools
 SCRIPT = ROOT / "ros2_ws" / "run_graph.sh"
 
 
-@pytest.fixture(scope="module")
-def built():
-    result = subprocess.run(["make", "build"], cwd=ROOT, capture_output=True, text=True, timeout=600)
-    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
-    return ROOT / "ros2_ws" / "install"
+@pytest.fixture
+def built(installed):
+    """The colcon install (see conftest.py)."""
+    return installed
 
 
 def script_env(offset: int) -> dict:
@@ -33,6 +36,13 @@ def script_env(offset: int) -> dict:
     env["ROS_DOMAIN_ID"] = str(free_domain(51, 50, os.getpid() + offset))  # 51..100: apart from conftest's 1..50
     env["PATH"] = os.path.dirname(sys.executable) + os.pathsep + env["PATH"]
     return env
+
+
+def run_script(args: list[str], tmp_path, env: dict | None = None, timeout: float = 300) -> subprocess.CompletedProcess:
+    """run_graph.sh with the runs' directories under the test's tmp_path."""
+    return subprocess.run([str(SCRIPT), "--log-dir", str(tmp_path / "log"), *args], cwd=ROOT,
+                          env=env if env is not None else script_env(0), capture_output=True, text=True,
+                          timeout=timeout)
 
 
 def test_make_build_installs_every_node_where_ros2_run_looks(built):
@@ -46,24 +56,34 @@ def test_make_build_installs_every_node_where_ros2_run_looks(built):
 
 def test_run_script_records_a_bag_and_reports(built, tmp_path):
     bag = tmp_path / "bag"
-    result = subprocess.run(
-        [str(SCRIPT), "--case", "2", "--duration", "2", "--seed", "3", "--bag", str(bag), "--report"],
-        cwd=ROOT, env=script_env(1), capture_output=True, text=True, timeout=300,
-    )
+    result = run_script(["--case", "2", "--duration", "2", "--seed", "3", "--bag", str(bag), "--report"], tmp_path,
+                        script_env(1))
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     assert f"bag: {bag}" in result.stdout
+    # the sea actually used is echoed at the start and in the report
+    sea = "sea: bretschneider, Hs 5 m, Tp 22.5 s, heading 90 deg, long-crested, seed 3"
+    assert result.stdout.count(sea) == 2, result.stdout
     assert "position error" in result.stdout and "orientation error" in result.stdout
     with Reader(bag) as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
     assert all(counts[t] == 201 for t in contract.PER_SAMPLE_TOPICS), counts
 
 
+def test_the_default_bag_is_named_for_the_sea_that_ran(built, tmp_path):
+    # --print-commands: the plan (run id, bag, per-node commands) without starting anything
+    result = run_script(["--level", "4", "--heading", "135", "--print-commands"], tmp_path)
+    assert result.returncode == 0, result.stderr
+    (run_line,) = [line for line in result.stdout.splitlines() if line.startswith("run ")]
+    assert run_line.endswith("-bretschneider-hs1.88-tp8.8-h135-seed1"), run_line  # Bales 1983 level 4
+    commands = [shlex.split(line) for line in result.stdout.splitlines() if line.startswith("  ")]
+    assert [c[0].rsplit("/", 1)[-1] for c in commands] == [node.executable for node in GRAPH]
+    assert all(c[1:3] == ["--ros-args", "--params-file"] for c in commands)
+    assert node_processes(os.environ["ROS_DOMAIN_ID"]) == {}
+
+
 def test_realtime_run_across_processes_is_paced_and_lossless(built, tmp_path):
     bag = tmp_path / "bag"
-    result = subprocess.run(
-        [str(SCRIPT), "--mode", "realtime", "--duration", "2", "--bag", str(bag)],
-        cwd=ROOT, env=script_env(7), capture_output=True, text=True, timeout=120,
-    )
+    result = run_script(["--mode", "realtime", "--duration", "2", "--bag", str(bag)], tmp_path, script_env(7), 120)
     assert result.returncode == 0, result.stderr[-3000:]
     assert "realtime: the graph answered sample 0" in result.stderr
     with Reader(bag) as reader:
@@ -72,48 +92,43 @@ def test_realtime_run_across_processes_is_paced_and_lossless(built, tmp_path):
 
 
 def test_bad_parameter_is_refused_by_name_before_any_node_starts(built, tmp_path):
-    result = subprocess.run(
-        [str(SCRIPT), "--hs", "-1", "--duration", "2", "--bag", str(tmp_path / "bag")],
-        cwd=ROOT, env=script_env(2), capture_output=True, text=True, timeout=120,
-    )
+    result = run_script(["--hs", "-1", "--duration", "2", "--bag", str(tmp_path / "bag")], tmp_path, script_env(2))
     assert result.returncode == 2
-    assert "parameters refused" in result.stderr and "hs_m must be" in result.stderr
-    assert "(0, 30] m" in result.stderr
-    assert not (tmp_path / "bag").exists()
+    assert "--hs '-1': hs_m must be 0 (from level) or in (0, 30] m, got -1.0" in result.stderr
+    assert not (tmp_path / "bag").exists() and not (tmp_path / "log").exists()
 
 
 def test_a_node_that_refuses_its_parameter_stops_the_run_without_a_hang(built, tmp_path):
     env = script_env(5)
-    result = subprocess.run(
-        [str(SCRIPT), "--duration", "2", "--bag", "/proc/no-such-dir/bag"],
-        cwd=ROOT, env=env, capture_output=True, text=True, timeout=120,
-    )
+    result = run_script(["--duration", "2", "--bag", "/proc/no-such-dir/bag"], tmp_path, env, 120)
     assert result.returncode == 1
     assert "bag_path: cannot create the bag /proc/no-such-dir/bag" in result.stderr
-    assert "recorder exited with status 2" in result.stderr
+    assert "shipvib_control/recorder exited with status 2" in result.stderr
     assert node_processes(env["ROS_DOMAIN_ID"]) == {}
 
 
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (["--case", "7"], "--case must be one of"),
-        (["--hs", "four"], "--hs must be a number, got 'four'"),
-        (["--heading", "400"], "--heading must be in [-360, 360] deg"),
-        (["--spectrum", "jonswap: {x"], "--spectrum must be a name like jonswap"),
-        (["--speed", "3"], "unknown option --speed"),
+        (["--case", "7"], "--case must be one of 1, 2, got '7'"),
+        (["--hs", "four"], "--hs 'four': must be a finite number"),
+        (["--heading", "400"], "--heading '400' deg: direction_rad must be in [-6.28319, 6.28319] rad, got 6.98"),
+        (["--spectrum", "jonswap: {x"], "--spectrum 'jonswap: {x': spectrum must be one of bretschneider"),
+        (["--seed", "1.5"], "--seed '1.5': must be a whole number"),
+        (["--speed", "3"], "unrecognized arguments: --speed 3"),
         (["--params", "/no/such/file.yaml"], "--params: no such file: /no/such/file.yaml"),
     ],
 )
-def test_bad_option_is_refused_before_any_node_starts(built, args, message):
-    result = subprocess.run([str(SCRIPT), *args], cwd=ROOT, capture_output=True, text=True, timeout=30)
+def test_bad_option_is_refused_before_any_node_starts(built, tmp_path, args, message):
+    result = run_script(args, tmp_path, timeout=30)
     assert result.returncode == 2 and message in result.stderr, result.stderr
+    assert not (tmp_path / "log").exists()
 
 
 def start_long_run(bag, env: dict) -> subprocess.Popen:
     """Start an hour-long run in its own process group; return once the wave generator is under way."""
     proc = subprocess.Popen(
-        [str(SCRIPT), "--duration", "3600", "--bag", str(bag)],
+        [str(SCRIPT), "--duration", "3600", "--bag", str(bag), "--log-dir", str(bag.parent / "log")],
         cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
     )
     for line in proc.stdout:
@@ -176,7 +191,8 @@ def node_processes(domain: str) -> dict[int, bytes]:
                 environ = f.read().split(b"\0")
         except OSError:
             continue
-        if b"ros2_ws/install" in cmdline and f"ROS_DOMAIN_ID={domain}".encode() in environ:
+        node = b"ros2_ws/install" in cmdline and b"shipvib-run" not in cmdline
+        if node and f"ROS_DOMAIN_ID={domain}".encode() in environ:
             found[int(entry)] = cmdline
     return found
 
@@ -184,8 +200,7 @@ def node_processes(domain: str) -> dict[int, bytes]:
 def test_an_extra_parameter_file_with_a_typo_is_refused_naming_it(built, tmp_path):
     typo = tmp_path / "typo.yaml"
     typo.write_text("hexapod_plant:\n  ros__parameters:\n    gravty: 0.0\n")
-    result = subprocess.run([str(SCRIPT), "--params", str(typo), "--bag", str(tmp_path / "bag")],
-                            cwd=ROOT, env=script_env(6), capture_output=True, text=True, timeout=60)
+    result = run_script(["--params", str(typo), "--bag", str(tmp_path / "bag")], tmp_path, script_env(6), 60)
     assert result.returncode == 2
     assert f"{typo}: hexapod_plant: unknown parameter 'gravty'; did you mean 'gravity_m_s2'?" in result.stderr
     assert not (tmp_path / "bag").exists()

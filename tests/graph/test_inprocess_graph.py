@@ -6,15 +6,17 @@ import shutil
 import numpy as np
 import pytest
 import yaml
-from graph_harness import PARAMS, run_graph_in_process, write_overrides
+from harness import PARAMS, run_graph_in_process, write_overrides
 from mcap.reader import make_reader
 from rosbags.rosbag2 import Reader
 
 from shipvib_common import contract
 from shipvib_control.bag import report
-from shipvib_control.bag.offline import GraphConfig, run_offline
 from shipvib_control.bag.reader import read_run
 from shipvib_control.bag.report import SEED_ORIENTATION_BOUND_RAD, SEED_POSITION_BOUND_M, tracking_stats
+from shipvib_control.graph.offline import GraphConfig, run_offline
+
+pytestmark = pytest.mark.integration
 
 DURATION_S = 8.0
 N = int(DURATION_S * 100) + 1  # t = 0 ... DURATION_S, both ends

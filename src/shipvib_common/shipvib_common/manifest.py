@@ -1,0 +1,113 @@
+"""The graph manifest: every node of a shipvib run, listed once.
+
+Everything that needs the list of nodes derives it from :data:`GRAPH`: the launcher
+(``shipvib-run``: which processes, in which order, with which ``ros2 run`` command), the
+in-process harness (which node classes to spin), the configuration checker (which parameters
+each node declares, so a misspelt name is refused) and the generated parameter reference.
+Classes are named by dotted path and imported only when asked for, so reading the manifest
+(the launcher, the checker, the offline runner) never imports rclpy.
+
+A node class takes its ROS name from here too (:func:`node_name`). Adding a node is one
+:class:`NodeSpec` here plus its own package code: a ROS node class whose constructor takes
+``**node_kwargs``, its configuration dataclasses (``shipvib_common.schema``) and a console entry
+point ``executable`` in its package's setup.py. The manifest names the other packages' classes
+as text only: shipvib_common still imports none of them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from typing import Any
+
+from shipvib_common import contract
+
+
+def load(path: str) -> Any:
+    """The object named by ``"package.module:Name"``."""
+    module, _, name = path.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+@dataclasses.dataclass(frozen=True)
+class NodeSpec:
+    """One node of the graph.
+
+    Attributes
+    ----------
+    name : str
+        ROS node name (the parameter-file section).
+    package, executable : str
+        What ``ros2 run <package> <executable>`` starts.
+    node_class : str
+        ``"module:Class"`` of the rclpy node (for the in-process harness).
+    configs : tuple of str
+        ``"module:Class"`` of each configuration dataclass the node declares its parameters from.
+    inputs, outputs : tuple of str
+        Topics it subscribes to and publishes.
+    ends_run : bool
+        Its exit (status 0) means the run is over: the recorder, once the bag is closed.
+    """
+
+    name: str
+    package: str
+    executable: str
+    node_class: str
+    configs: tuple[str, ...]
+    inputs: tuple[str, ...] = ()
+    outputs: tuple[str, ...] = ()
+    ends_run: bool = False
+
+    def config_classes(self) -> tuple[type, ...]:
+        """The configuration dataclasses (imported now)."""
+        return tuple(load(path) for path in self.configs)
+
+    def load_node_class(self) -> type:
+        """The rclpy node class (imports rclpy)."""
+        return load(self.node_class)
+
+
+def node_name(module: str, graph: tuple[NodeSpec, ...] | None = None) -> str:
+    """The ROS name of the node whose class lives in ``module`` (a node module passes ``__name__``)."""
+    for spec in GRAPH if graph is None else graph:
+        if spec.node_class.partition(":")[0] == module:
+            return spec.name
+    raise LookupError(f"no node of the graph manifest has its class in {module}")
+
+
+#: The nodes of a run, in start order: downstream first, so each node's subscribers exist when
+#: its inputs start to flow; the wave generator, which paces the run, last.
+GRAPH: tuple[NodeSpec, ...] = (
+    NodeSpec(
+        "recorder", "shipvib_control", "recorder", "shipvib_control.bag.recorder:Recorder",
+        ("shipvib_control.bag.recorder_config:RecorderConfig",),
+        inputs=tuple(t for t in contract.TOPIC_TYPES if t != contract.RUN_PARAMETERS),
+        outputs=(contract.RECORDER_READY, contract.RECORDED),
+        ends_run=True,
+    ),
+    NodeSpec(
+        "hexapod_plant", "shipvib_platform", "hexapod_plant", "shipvib_platform.hexapod_plant:HexapodPlantNode",
+        ("shipvib_platform.pid:PidGains", "shipvib_platform.sampling:PlantSettings"),
+        inputs=(contract.PLATFORM_REFERENCE, contract.LEG_SETPOINTS),
+        outputs=(contract.PLATFORM_POSE, contract.LEG_STATE),
+    ),
+    NodeSpec(
+        "signal_conditioner", "shipvib_control", "signal_conditioner",
+        "shipvib_control.signal_conditioner:SignalConditioner",
+        ("shipvib_control.conditioning:ConditionerConfig",),
+        inputs=(contract.SHIP_POSE,),
+        outputs=(contract.PLATFORM_REFERENCE, contract.LEG_SETPOINTS),
+    ),
+    NodeSpec(
+        "ship_motion", "shipvib_ship", "ship_motion", "shipvib_ship.ship_motion:ShipMotionNode",
+        ("shipvib_ship.config:ShipConfig",),
+        inputs=(contract.CLOCK, contract.WAVE_ELEVATION),
+        outputs=(contract.SHIP_POSE, contract.HULL_POINTS),
+    ),
+    NodeSpec(
+        "wave_generator", "shipvib_waves", "wave_generator", "shipvib_waves.wave_generator:WaveGenerator",
+        ("shipvib_waves.config:SeaConfig", "shipvib_waves.timing:RunConfig"),
+        inputs=(contract.HULL_POINTS, contract.RECORDER_READY, contract.PLATFORM_POSE, contract.RECORDED),
+        outputs=(contract.CLOCK, contract.WAVE_ELEVATION, contract.RUN_COMPLETE),
+    ),
+)

@@ -1,0 +1,103 @@
+"""The graph's configuration from its parameter files, checked before any node starts.
+
+rcl silently ignores a parameter that no node declares, so a misspelt name would leave a run
+on its default. :func:`check_param_files` refuses it (with a "did you mean"), refuses a node
+section that names no node of the manifest, and builds every node's configuration dataclasses
+from the values the node would get, which validates every value with the node's own schema.
+The launcher, the offline runner and the recorder use it; none of this imports rclpy.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from shipvib_common.errors import ConfigError
+from shipvib_common.manifest import GRAPH, NodeSpec
+from shipvib_common.param_files import param_file_sections, resolve_node_values
+
+#: Parameters every rclpy node declares or reads by itself.
+RCLPY_PARAMETERS = frozenset({"use_sim_time", "start_type_description_service"})
+#: rclpy reads ``qos_overrides.<topic>.<publisher|subscription>.<policy>`` (dotted names).
+QOS_OVERRIDES_PREFIX = "qos_overrides."
+
+#: A parameter source: a file path, or (name, sections) built in memory (the launcher's overrides).
+Sections = Mapping[str, Mapping[str, Any]]
+
+
+def node_parameters(graph: tuple[NodeSpec, ...] = GRAPH) -> dict[str, frozenset[str]]:
+    """The parameters each node of the graph declares, by node name (rclpy's own included)."""
+    return {
+        spec.name: RCLPY_PARAMETERS.union(*({f.name for f in dataclasses.fields(c)} for c in spec.config_classes()))
+        for spec in graph
+    }
+
+
+def _sections(sources: Iterable[Path | str | tuple[str, Sections]]) -> list[tuple[str, Sections]]:
+    """Each source as (its name for messages, its sections)."""
+    out = []
+    for source in sources:
+        if isinstance(source, tuple):
+            out.append(source)
+        else:
+            out.append((str(source), param_file_sections(Path(source))))
+    return out
+
+
+def check_names(sources: list[tuple[str, Sections]], graph: tuple[NodeSpec, ...] = GRAPH) -> None:
+    """ConfigError for a node section no node has, or a name its node (``/**``: any node) does not declare."""
+    known = node_parameters(graph)
+    everything = frozenset().union(*known.values())
+    for where, sections in sources:
+        for section, names in sections.items():
+            node = section.lstrip("/")
+            if section != "/**" and node not in known:
+                raise ConfigError(f"{where}: unknown node section {section!r}; the graph's nodes: {', '.join(known)}")
+            allowed = everything if section == "/**" else known[node]
+            for name in names:
+                if name not in allowed and not name.startswith(QOS_OVERRIDES_PREFIX):
+                    hint = difflib.get_close_matches(name, allowed, n=1)
+                    suggestion = f"; did you mean {hint[0]!r}?" if hint else ""
+                    raise ConfigError(f"{where}: {section}: unknown parameter {name!r}{suggestion}")
+
+
+def check_param_files(sources: Iterable[Path | str | tuple[str, Sections]],
+                      graph: tuple[NodeSpec, ...] = GRAPH) -> dict[str, tuple[Any, ...]]:
+    """Every node's configurations (in its manifest order) by node name; ConfigError for a bad name or value.
+
+    ``sources`` are parameter files or in-memory ``(name, sections)`` pairs, later ones winning
+    as rcl lets them (a node's own section beats ``/**`` whatever the order).
+    """
+    parsed = _sections(sources)
+    check_names(parsed, graph)
+    configs = {}
+    for spec in graph:
+        values = resolve_node_values([sections for _, sections in parsed], spec.name)
+        built = []
+        for cls in spec.config_classes():
+            try:
+                built.append(cls.from_values(values))
+            except ConfigError as err:
+                raise ConfigError(f"{spec.name}: {err}") from None
+        configs[spec.name] = tuple(built)
+    return configs
+
+
+def config_of(configs: dict[str, tuple[Any, ...]], cls: type) -> Any:
+    """The one configuration of class ``cls`` among every node's."""
+    (found,) = [c for node in configs.values() for c in node if isinstance(c, cls)]
+    return found
+
+
+def resolved_sections(configs: dict[str, tuple[Any, ...]]) -> dict[str, dict[str, Any]]:
+    """Every parameter of every node with the value it runs with: a complete parameter file's sections."""
+    out: dict[str, dict[str, Any]] = {}
+    for node, node_configs in configs.items():
+        values: dict[str, Any] = {}
+        for config in node_configs:
+            values.update({f.name: getattr(config, f.name) for f in dataclasses.fields(config)})
+        out[node] = values
+    return out

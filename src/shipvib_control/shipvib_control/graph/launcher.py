@@ -1,0 +1,326 @@
+"""``shipvib-run``: start the graph of the manifest, one process per node, and supervise the run.
+
+    shipvib-run [--case 1|2] [--level 0-9] [--hs M] [--tp S] [--heading DEG] [--spectrum NAME]
+                [--spreading NAME] [--duration S] [--seed N] [--mode lockstep|realtime]
+                [--params FILE]... [--bag DIR] [--report] [--print-commands] [--workspace DIR]
+
+Parameters come from the workspace's ``params/graph.yaml`` and ``params/case<N>.yaml``, then the
+``--level`` reset (the level's own Hs and modal Tp replace the case's), the ``--params`` files, and
+last the options, each mapped to its parameter in :data:`OPTIONS` and written to a parameter file
+in the run's directory, ``log/<run-id>/`` (the nodes' ROS logs go there too). Everything is checked before any node starts (a bad value or a misspelt
+name: one line, exit status 2). Each node is started as ``ros2 run <package> <executable>`` when
+``ros2`` is on PATH and as the colcon install executable (the file ``ros2 run`` would start)
+otherwise; the command lines are printed first (``--print-commands`` prints them and stops).
+
+The run ends when the recorder has closed the bag; a node that exits first stops the run (exit
+status 1), and so does a recorder that closed the bag with samples missing; Ctrl-C, SIGTERM or a
+closed terminal stop every node with the bag closed (exit status 130). The bag's path is printed
+in every case (``bag: <path>``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import os
+import shlex
+import shutil
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from shipvib_common.errors import ConfigError
+from shipvib_common.manifest import GRAPH, NodeSpec
+from shipvib_common.param_files import param_file_text
+from shipvib_common.schema import Spec, specs
+from shipvib_control.graph.configuration import check_param_files, config_of
+from shipvib_control.graph.domain import free_domain
+from shipvib_control.graph.supervisor import Supervisor
+
+PROG = "shipvib-run"
+#: Exit statuses: the run is over and the bag complete; a node failed or the bag lost samples; an
+#: option or parameter was refused before any node started; stopped by a signal.
+EXIT_OK, EXIT_FAILED, EXIT_REFUSED, EXIT_INTERRUPTED = 0, 1, 2, 130
+#: Domains the launcher picks from when ROS_DOMAIN_ID is not set (the tests use 1..150 in three ranges).
+DOMAIN_RANGE = (1, 100)
+MAX_DOMAIN_ID = 232  # highest domain whose RTPS ports fit in 16 bits (DDSI-RTPS 9.6.1.1, PB 7400, DG 250)
+
+
+@dataclasses.dataclass(frozen=True)
+class Option:
+    """A launcher option that sets one parameter: ``--flag VALUE`` -> ``parameter`` (after ``to_parameter``)."""
+
+    flag: str
+    parameter: str
+    help: str
+    make_variable: str = ""
+    unit: str = ""  # unit of VALUE when it is not the parameter's own
+    to_parameter: Callable[[Any], Any] | None = None
+
+
+#: Every user-facing option that sets a parameter, in one table (make variables in the Makefile).
+OPTIONS: tuple[Option, ...] = (
+    Option("--hs", "hs_m", "significant wave height [m] (over the case's or the level's)", "HS"),
+    Option("--tp", "tp_s", "peak period [s] (over the case's or the level's)", "TP"),
+    Option("--heading", "direction_rad", "wave direction relative to the bow [deg]: 180 head seas (from the bow), "
+           "90 beam seas (from starboard), 0 following seas", "HEADING", "deg", math.radians),
+    Option("--spectrum", "spectrum", "wave spectrum", "SPECTRUM"),
+    Option("--spreading", "spreading", "directional spreading: long-crested (one direction) or short-crested",
+           "SPREADING"),
+    Option("--duration", "duration_s", "simulated duration [s]", "DURATION"),
+    Option("--seed", "seed", "seed of the random wave phases", "SEED"),
+    Option("--mode", "mode", "lockstep (sim time, lossless) or realtime (wall-paced)", "MODE"),
+    Option("--bag", "bag_path", "bag directory to create (default: bags/run-<UTC time>-<sea>)"),
+)
+#: Make variables of the launcher's own options (the others are in OPTIONS).
+LAUNCHER_MAKE_VARIABLES = {"CASE": "--case", "LEVEL": "--level", "PARAMS": "--params"}
+
+
+def declared_specs(graph: tuple[NodeSpec, ...] = GRAPH) -> dict[str, Spec]:
+    """The schema of every parameter a node of ``graph`` declares, by name."""
+    return {name: spec for node in graph for cls in node.config_classes() for name, spec in specs(cls).items()}
+
+
+def option_value(option: Option, text: str, spec: Spec) -> Any:
+    """The parameter value of ``option VALUE``, checked against the parameter's schema.
+
+    ConfigError names the option as typed and the parameter it sets.
+    """
+    shown = f"{option.flag} {text!r}" + (f" {option.unit}" if option.unit else "")
+    try:
+        if spec.kind is float:
+            value: Any = float(text)
+            if not math.isfinite(value):
+                raise ValueError
+        elif spec.kind is int:
+            value = int(text)
+        else:
+            value = text
+    except ValueError:
+        kind = "a whole number" if spec.kind is int else "a finite number"
+        raise ConfigError(f"{shown}: must be {kind}") from None
+    if option.to_parameter is not None:
+        value = option.to_parameter(value)
+    try:
+        return spec.check(option.parameter, value)
+    except ConfigError as err:
+        raise ConfigError(f"{shown}: {err}") from None
+
+
+def override_sections(values: dict[str, Any], graph: tuple[NodeSpec, ...] = GRAPH) -> dict[str, dict[str, Any]]:
+    """Each value in the section of every node that declares it (a node's section wins over ``/**`` in rcl)."""
+    sections: dict[str, dict[str, Any]] = {}
+    for node in graph:
+        names = {name for cls in node.config_classes() for name in specs(cls)}
+        mine = {k: v for k, v in values.items() if k in names}
+        if mine:
+            sections[node.name] = mine
+    unknown = set(values) - {k for s in sections.values() for k in s}
+    if unknown:
+        raise ConfigError(f"no node of the graph declares {', '.join(sorted(unknown))}")
+    return sections
+
+
+def node_command(node: NodeSpec, workspace: Path, param_files: list[Path], env: dict[str, str]) -> list[str]:
+    """The command that starts ``node``: ``ros2 run`` if ``env``'s PATH has it, else the colcon install executable."""
+    if shutil.which("ros2", path=env.get("PATH")):
+        start = ["ros2", "run", node.package, node.executable]
+    else:
+        start = [str(workspace / "install" / node.package / "lib" / node.package / node.executable)]
+    args = [a for f in param_files for a in ("--params-file", str(f))]
+    return [*start, "--ros-args", *args]
+
+
+def find_workspace(given: Path | None) -> Path:
+    """The colcon workspace: ``--workspace``, else the first ``ros2_ws`` with params/graph.yaml from the cwd up."""
+    if given is not None:
+        if not (given / "params" / "graph.yaml").is_file():
+            raise ConfigError(f"--workspace {given}: no params/graph.yaml there")
+        return given.resolve()
+    for parent in (Path.cwd(), *Path.cwd().parents):
+        if (parent / "ros2_ws" / "params" / "graph.yaml").is_file():
+            return (parent / "ros2_ws").resolve()
+    raise ConfigError(f"no ros2_ws/params/graph.yaml in {Path.cwd()} or above: pass --workspace")
+
+
+def domain_environment(env: dict[str, str]) -> dict[str, str]:
+    """The nodes' environment: the caller's ROS_DOMAIN_ID (checked) or a free one, localhost discovery."""
+    env = dict(env)
+    given = env.get("ROS_DOMAIN_ID", "")
+    if given:
+        if not given.isdigit() or int(given) > MAX_DOMAIN_ID:
+            raise ConfigError(f"ROS_DOMAIN_ID must be a whole number in [0, {MAX_DOMAIN_ID}], got {given!r}")
+    else:
+        first, last = DOMAIN_RANGE
+        env["ROS_DOMAIN_ID"] = str(free_domain(first, last - first + 1, os.getpid()))
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    return env
+
+
+def parse_args(argv: list[str] | None, graph: tuple[NodeSpec, ...] = GRAPH) -> argparse.Namespace:
+    """The command line; ``help`` of each option states the allowed values from the schema."""
+    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0].split(": ", 1)[1],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--case", default="1", help="seed case: params/case<N>.yaml (1 head sea, 2 beam sea)")
+    parser.add_argument("--level", type=int, choices=range(10), metavar="0-9",
+                        help="WMO sea state: the level's Hs and modal Tp replace the case's")
+    known = declared_specs(graph)
+    for option in OPTIONS:
+        spec = known[option.parameter]
+        allowed = "" if option.unit else f"; {spec.allowed}"
+        parser.add_argument(option.flag, metavar="VALUE", help=f"{option.help} -> {option.parameter}{allowed}")
+    parser.add_argument("--params", action="append", default=[], type=Path, metavar="FILE",
+                        help="an extra ROS 2 parameter file (repeatable), applied after the case")
+    parser.add_argument("--report", action="store_true", help="print the tracking report of the bag at the end")
+    parser.add_argument("--print-commands", action="store_true", help="print the per-node commands and stop")
+    parser.add_argument("--workspace", type=Path, help="the colcon workspace (default: ros2_ws above the cwd)")
+    parser.add_argument("--log-dir", type=Path, help="where the run's directory goes (default: log/ beside ros2_ws)")
+    return parser.parse_args(argv)
+
+
+@dataclasses.dataclass
+class RunPlan:
+    """Everything a run needs, checked: its id, bag, parameter files, commands and environment."""
+
+    run_id: str
+    bag: Path
+    run_dir: Path
+    param_files: list[Path]
+    configs: dict[str, tuple]
+    commands: list[tuple[str, list[str]]]
+    env: dict[str, str]
+
+
+def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
+             environ: dict[str, str] | None = None) -> RunPlan:
+    """Check the options and the parameters, name the run, write its parameter files: ConfigError if refused."""
+    from shipvib_waves.config import SeaConfig
+
+    workspace = find_workspace(args.workspace)
+    root = workspace.parent
+    environ = dict(os.environ if environ is None else environ)
+    if not shutil.which("ros2", path=environ.get("PATH")) and not (workspace / "install" / "setup.sh").is_file():
+        raise ConfigError(f"no colcon install in {workspace / 'install'}: run 'make build' first")
+    case_file = workspace / "params" / f"case{args.case}.yaml"
+    if not case_file.is_file():
+        cases = sorted(p.stem.removeprefix("case") for p in (workspace / "params").glob("case*.yaml"))
+        raise ConfigError(f"--case must be one of {', '.join(cases)}, got {args.case!r}")
+    extra = []
+    for path in args.params:
+        if not path.is_file():
+            raise ConfigError(f"--params: no such file: {path}")
+        extra.append(path.resolve())
+    known = declared_specs(graph)
+    values = {o.parameter: option_value(o, getattr(args, o.flag[2:]), known[o.parameter])
+              for o in OPTIONS if getattr(args, o.flag[2:]) is not None}
+    level = {} if args.level is None else {"level": args.level, "hs_m": 0.0, "tp_s": 0.0}
+    head = [workspace / "params" / "graph.yaml", case_file]
+    sources = [*head, *([("--level", override_sections(level, graph))] if level else []), *extra]
+    configs = check_param_files([*sources, ("the options", override_sections(values, graph))], graph)
+    run_id = time.strftime("run-%Y%m%dT%H%M%SZ", time.gmtime()) + "-" + config_of(configs, SeaConfig).label()
+    bag = Path(values.pop("bag_path", root / "bags" / run_id)).absolute()
+    if bag.exists():
+        raise ConfigError(f"--bag: the bag directory {bag} exists already")
+    run_dir = (args.log_dir or root / "log").absolute() / run_id
+    run_dir.mkdir(parents=True, exist_ok=False)
+    files = [*head]
+    if level:
+        files.append(run_dir / "level.yaml")
+        files[-1].write_text(param_file_text(override_sections(level, graph), "--level: the level's Hs and Tp"))
+    files += extra
+    files.append(run_dir / "overrides.yaml")
+    recorded = [str(f) for f in files]
+    run_values = {**values, "run_id": run_id, "bag_path": str(bag), "params_files": recorded}
+    files[-1].write_text(param_file_text(override_sections(run_values, graph), f"options of {PROG} for {run_id}"))
+    configs = check_param_files(files, graph)
+    env = domain_environment(environ)
+    env.setdefault("ROS_LOG_DIR", str(run_dir / "ros"))
+    commands = [(f"{n.package}/{n.executable}", node_command(n, workspace, files, env)) for n in graph]
+    return RunPlan(run_id, bag, run_dir, files, configs, commands, env)
+
+
+def _say(text: str, stream=sys.stdout) -> None:
+    """Print, even when the terminal has gone (a hang-up): nothing printed may stop the run's end."""
+    try:
+        print(text, file=stream, flush=True)
+    except OSError:
+        pass
+
+
+def print_plan(plan: RunPlan) -> None:
+    """The run's name, sea, domain and the per-node command lines."""
+    from shipvib_waves.config import SeaConfig
+
+    _say(f"run {plan.run_id}")
+    _say(f"sea: {config_of(plan.configs, SeaConfig).describe()}")
+    _say(f"domain {plan.env['ROS_DOMAIN_ID']} ({plan.env['ROS_AUTOMATIC_DISCOVERY_RANGE']}), logs {plan.run_dir}")
+    for _, argv in plan.commands:
+        _say("  " + shlex.join(argv))
+
+
+def supervise(plan: RunPlan, graph: tuple[NodeSpec, ...] = GRAPH, grace_s: float = 20.0) -> int:
+    """Run the nodes until the run ends (see the module docstring); the exit status."""
+    ends_run = {f"{n.package}/{n.executable}" for n in graph if n.ends_run}
+    log = lambda text: _say(f"{PROG}: {text}", sys.stderr)  # noqa: E731
+    with Supervisor(plan.commands, env=plan.env, grace_s=grace_s, log=log) as sup:
+        sup.start()
+        first = sup.wait_first_exit()
+        if first is None:
+            _say(f"{PROG}: interrupted, stopping every node", sys.stderr)
+            code = EXIT_INTERRUPTED
+        else:
+            child, status = first
+            if child.name not in ends_run:
+                _say(f"{PROG}: {child.name} exited (status {status}) before the run was complete", sys.stderr)
+                code = EXIT_FAILED
+            elif status != 0:
+                _say(f"{PROG}: {child.name} exited with status {status}", sys.stderr)
+                code = EXIT_FAILED
+            else:
+                code = EXIT_OK
+        sup.stop_all()
+    _say(f"bag: {plan.bag}")
+    return code
+
+
+def grace_seconds(environ: dict[str, str]) -> float:
+    """SHIPVIB_STOP_GRACE_S: seconds a node may take to stop after SIGTERM before it is killed (default 20)."""
+    text = environ.get("SHIPVIB_STOP_GRACE_S", "20")
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value >= 0.0):
+        raise ConfigError(f"SHIPVIB_STOP_GRACE_S must be a number of seconds >= 0, got {text!r}")
+    return value
+
+
+def main(argv: list[str] | None = None, graph: tuple[NodeSpec, ...] = GRAPH) -> int:
+    """Plan, print and run; exit statuses 0, 1, 2 and 130 as in the module docstring."""
+    args = parse_args(argv, graph)
+    try:
+        grace_s = grace_seconds(dict(os.environ))
+        plan = plan_run(args, graph)
+    except (ConfigError, OSError) as err:
+        _say(f"{PROG}: {err}", sys.stderr)
+        return EXIT_REFUSED
+    print_plan(plan)
+    if args.print_commands:
+        return EXIT_OK
+    missing = [argv[0] for _, argv in plan.commands if os.sep in argv[0] and not os.access(argv[0], os.X_OK)]
+    if missing:
+        _say(f"{PROG}: no executable {missing[0]}: run 'make build' first", sys.stderr)
+        return EXIT_REFUSED  # the install lacks a node of the manifest (not rebuilt since it was added)
+    code = supervise(plan, graph, grace_s)
+    if code == EXIT_OK and args.report:
+        from shipvib_control.bag import report
+
+        return report.main([str(plan.bag)])
+    return code
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,30 @@
+"""make refuses a variable it would ignore, and its run variables are the launcher's options."""
+
+import re
+import subprocess
+
+from harness import ROOT
+
+from shipvib_control.graph.launcher import LAUNCHER_MAKE_VARIABLES, OPTIONS
+
+
+def make_variables(name: str) -> list[str]:
+    text = (ROOT / "Makefile").read_text()
+    return re.search(rf"^{name} := (.*)$", text, re.M).group(1).split()
+
+
+def test_a_misspelt_variable_is_refused_with_the_closest_name():
+    result = subprocess.run(["make", "-n", "run", "HEADNIG=135"], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert result.returncode != 0
+    assert "unknown variable HEADNIG; did you mean HEADING?" in result.stderr
+    result = subprocess.run(["make", "-n", "run", "HEADING=135"], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0 and "--heading 135" in result.stdout, result.stderr
+
+
+def test_every_run_variable_maps_to_a_launcher_option_and_back():
+    from_options = {o.make_variable for o in OPTIONS if o.make_variable} | set(LAUNCHER_MAKE_VARIABLES)
+    assert set(make_variables("RUN_VARS")) == from_options
+    text = (ROOT / "Makefile").read_text()
+    flags = {o.make_variable: o.flag for o in OPTIONS if o.make_variable} | LAUNCHER_MAKE_VARIABLES
+    for variable, flag in flags.items():
+        assert f"{flag} $({variable})" in text or f"{flag} $(f)" in text, (variable, flag)
