@@ -1,13 +1,16 @@
-"""Simulated hexapod: rigid top (seed eq. (19)) driven by six PID-controlled leg forces.
+"""Simulated hexapod: rigid top (seed eq. (19)) driven by six leg-force loops (per-leg PID by default).
 
 ``HexapodPlant.advance`` holds a leg-length setpoint and rate (zero-order hold) for a whole
 number of control periods. Each control period (default 1 ms):
 
-1. legs from the current pose, seed eq. (16); leg rates ``l_dot = J [v; omega]``;
-2. PID force per leg (``pid`` module law, seed sec. 3; inlined here on floats for speed and
-   pinned to ``LegPid`` by a test);
-3. leg wrench ``J^T F`` (seed eq. (19)), moved to the centre of mass, plus gravity;
-4. one semi-implicit (symplectic) Euler step of Newton-Euler about the centre of mass.
+1. legs from the current state: pose and twist of the top origin, leg lengths l (seed eq. (16)),
+   leg rates ``l_dot = J [v; omega]`` and the Jacobian J (``rigid_body_step.top_motion``,
+   ``leg_jacobian.leg_kinematics``);
+2. leg forces from the controller, F = law(e = l_set - l, e_dot = l_set_dot - l_dot, dt, its
+   state) (``controller.Controller``; default ``pid.LegPid``, the seed's per-leg PID, seed sec. 3);
+3. leg wrench ``J^T F`` about the top origin (seed eq. (19), ``leg_jacobian.leg_wrench``);
+4. one semi-implicit (symplectic) Euler step of Newton-Euler about the centre of mass, with the
+   wrench moved to the CoM and gravity (``rigid_body_step.rigid_body_step``).
 
 Integrator choice: semi-implicit (symplectic) Euler. Each period first "kicks" the momenta with
 the forces of the sampled state (v += a dt, L += n_c dt), then "drifts" the configuration with
@@ -23,12 +26,17 @@ kinematics + force evaluations per period for accuracy the 1 kHz sampled control
 have anyway.
 
 State: centre-of-mass position and velocity, rotation matrix R (top -> base) and angular
-momentum about the centre of mass in the base frame, L = I_w omega. Newton about the CoM
-decouples from Euler's equation dL/dt = n_c, which is the base-frame form of
-``I_w omega_dot + omega x I_w omega = n_c`` (body inertia rotated by R, gyroscopic term); a
-torque-free body keeps L exactly. Orientation updates are exact rotations (Rodrigues), R is
-re-orthonormalised after every ``advance``; there is no Euler-angle singularity inside; roll,
-pitch, yaw appear only at the boundary.
+momentum about the centre of mass in the base frame, L = I_w omega (one array, layout in
+``rigid_body_step``). Newton about the CoM decouples from Euler's equation dL/dt = n_c, which is
+the base-frame form of ``I_w omega_dot + omega x I_w omega = n_c`` (body inertia rotated by R,
+gyroscopic term); a torque-free body keeps L exactly. Orientation updates are exact rotations
+(Rodrigues), R is re-orthonormalised after every ``advance``; there is no Euler-angle singularity
+inside; roll, pitch, yaw appear only at the boundary.
+
+Speed: the stages are numba kernels (``@njit(cache=True)``, no fastmath, so IEEE arithmetic in
+the written order), compiled on first use and cached in ``__pycache__``; the loop below calls
+them once per period. The per-sample outputs (pose, twist, leg lengths and rates) are computed
+once per ``advance`` with the numpy kinematics (``_snapshot``).
 """
 
 from __future__ import annotations
@@ -41,23 +49,26 @@ from numpy.typing import ArrayLike
 from shipvib_common.rotation import euler_from_matrix, quaternion_from_euler, rotation_matrix
 from shipvib_common.validation import check_range
 
+from .controller import Controller
 from .dynamics import static_leg_forces, top_rigid_body
 from .geometry import STANDARD_GRAVITY_M_S2, Hexapod, emotion_1500
 from .kinematics import jacobian_from_rotation, leg_vectors_from_rotation, lengths_within_stroke
-from .pid import PidGains
+from .leg_jacobian import leg_errors, leg_kinematics, leg_wrench
+from .pid import LegPid, PidGains
+from .rigid_body_step import STATE_SIZE, orthonormalise, rigid_body_step, top_motion
 
 
 def _vector(name: str, value: ArrayLike, n: int, unit: str) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
+    a = np.array(value, dtype=float)
     if a.shape != (n,) or not np.all(np.isfinite(a)):
         raise ValueError(f"{name} must be {n} finite values in {unit}, got {value!r}")
     return a
 
 
 class HexapodPlant:
-    """Hexapod top under six PID leg-force loops, integrated at the control rate.
+    """Hexapod top under six leg-force loops (PID by default), integrated at the control rate.
 
-    The legs have no end stops and no actuator dynamics (the PID force acts directly):
+    The legs have no end stops and no actuator dynamics (the controller's force acts directly):
     setpoints outside the stroke are followed; check them with ``kinematics.lengths_within_stroke``.
     State properties are computed on first access after ``advance``/``reset`` and cached.
 
@@ -66,46 +77,54 @@ class HexapodPlant:
     hexapod : Hexapod
         Layout and masses; default ``emotion_1500()``.
     gains : PidGains
-        Per-leg PID gains and force limit; default the seed gains.
+        Per-leg PID gains and force limit of the default controller; default the seed gains.
     control_rate_hz : Hz
         Control and integration rate, (0, 1e6].
     gravity_m_s2 : m/s^2
         Gravity, [0, 100], acting along -z of ``platform_base``.
+    controller : Controller, optional
+        Leg-force controller instead of ``LegPid(gains)`` (then ``gains`` must not be given).
     """
 
     def __init__(self, hexapod: Hexapod | None = None, gains: PidGains | None = None,
-                 control_rate_hz: float = 1000.0, gravity_m_s2: float = STANDARD_GRAVITY_M_S2) -> None:
+                 control_rate_hz: float = 1000.0, gravity_m_s2: float = STANDARD_GRAVITY_M_S2,
+                 controller: Controller | None = None) -> None:
         self.hexapod = emotion_1500() if hexapod is None else hexapod
         if not isinstance(self.hexapod, Hexapod):
             raise ValueError(f"hexapod must be a Hexapod, got {type(self.hexapod).__name__}")
-        self.gains = PidGains() if gains is None else gains
-        if not isinstance(self.gains, PidGains):
-            raise ValueError(f"gains must be a PidGains, got {type(self.gains).__name__}")
+        if controller is None:
+            controller = LegPid(gains)
+        elif gains is not None:
+            raise ValueError("give gains (for the default PID) or a controller, not both")
+        if not isinstance(controller, Controller):
+            raise ValueError(f"controller must be a Controller (law, params, state, reset), "
+                             f"got {type(controller).__name__}")
+        self.controller = controller
         self.control_rate_hz = check_range("control_rate_hz", control_rate_hz, 0.0, 1e6, "Hz", low_open=True)
         self.gravity_m_s2 = check_range("gravity_m_s2", gravity_m_s2, 0.0, 100.0, "m/s^2")
         self.dt_s = 1.0 / self.control_rate_hz
         self.body = top_rigid_body(self.hexapod)
         geo = self.hexapod.geometry
-        self._legs = tuple(tuple(float(x) for x in (*a, *b))
-                           for a, b in zip(geo.base_joints_m, geo.top_joints_m, strict=True))
+        self._joints = np.hstack([geo.base_joints_m, geo.top_joints_m]).astype(float)  # rows [a_i, b_i]
         self._inv_inertia_matrix = np.linalg.inv(self.body.inertia_kg_m2)
-        self._inv_inertia = tuple(float(x) for x in self._inv_inertia_matrix.ravel())
-        self._com_b = tuple(float(x) for x in self.body.com_m)
-        # State (floats): CoM position/velocity [m, m/s], R row-major, L about CoM [N m s].
-        self._c = [0.0, 0.0, 0.0]
-        self._v = [0.0, 0.0, 0.0]
-        self._r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
-        self._h = [0.0, 0.0, 0.0]
-        self._integral = [0.0] * 6
-        self._force = [0.0] * 6
+        self._com = np.array(self.body.com_m, dtype=float)
+        self._x = np.zeros(STATE_SIZE)      # c, v, R, L (rigid_body_step)
+        self._motion = np.zeros(18)         # p, R, v_o, omega of the top origin
+        self._lengths = np.zeros(6)
+        self._rates = np.zeros(6)
+        self._jacobian = np.zeros((6, 6))
+        self._error = np.zeros(6)
+        self._error_rate = np.zeros(6)
+        self._force = np.zeros(6)
+        self._wrench = np.zeros(6)
         self._time_s = 0.0
-        self._snap: tuple[list[float], list[float], list[float], list[float]] | None = None
+        self._snap: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
         self.reset(geo.neutral_position_m, (0.0, 0.0, 0.0), preload=True)
 
     # --- control ------------------------------------------------------------------------------
     def reset(self, position_m: ArrayLike, rpy_rad: ArrayLike, preload: bool = True,
               twist: ArrayLike | None = None) -> None:
-        """Place the top at a pose, zero time, and zero or preload the PID integrators.
+        """Place the top at a pose, zero time, and reset the controller (with or without preload).
 
         Parameters
         ----------
@@ -114,7 +133,8 @@ class HexapodPlant:
         rpy_rad : (3,) rad
             Roll, pitch, yaw of the top.
         preload : bool
-            Preload the integrators with the static leg forces of the pose (bumpless start).
+            Hand the static leg forces of the pose to ``controller.reset`` (the PID starts its
+            integrators there: bumpless start); otherwise it gets None (the PID starts at zero).
         twist : (6,) [m/s, rad/s], optional
             Initial [v_origin; omega] in the base frame; default at rest.
         """
@@ -130,16 +150,13 @@ class HexapodPlant:
                              f"{geo.max_leg_length_m:.4f}] m, got leg lengths {np.round(lengths, 4)} m")
         rc = rot @ self.body.com_m
         w = xd[3:]
-        self._r = [float(x) for x in rot.ravel()]
-        self._c = [float(x) for x in p + rc]
-        self._v = [float(x) for x in xd[:3] + np.cross(w, rc)]
-        self._h = [float(x) for x in rot @ self.body.inertia_kg_m2 @ rot.T @ w]
-        if preload:
-            self._integral = [float(x) for x in static_leg_forces(self.hexapod, p, a, self.gravity_m_s2)]
-        else:
-            self._integral = [0.0] * 6
-        fmax = self.gains.max_force_n
-        self._force = [min(max(f, -fmax), fmax) for f in self._integral]  # zero-error PID output
+        x = self._x
+        x[0:3] = p + rc
+        x[3:6] = xd[:3] + np.cross(w, rc)
+        x[6:15] = rot.ravel()
+        x[15:18] = rot @ self.body.inertia_kg_m2 @ rot.T @ w
+        preload_n = static_leg_forces(self.hexapod, p, a, self.gravity_m_s2) if preload else None
+        self._force[:] = self.controller.reset(preload_n)
         self._time_s = 0.0
         self._snap = None
 
@@ -155,8 +172,8 @@ class HexapodPlant:
         duration_s : s
             A whole number (>= 1) of control periods.
         """
-        ls = _vector("setpoint_lengths_m", setpoint_lengths_m, 6, "m").tolist()
-        lsd = _vector("setpoint_rates_m_s", setpoint_rates_m_s, 6, "m/s").tolist()
+        ls = _vector("setpoint_lengths_m", setpoint_lengths_m, 6, "m")
+        lsd = _vector("setpoint_rates_m_s", setpoint_rates_m_s, 6, "m/s")
         steps = float(duration_s) * self.control_rate_hz
         n = round(steps) if math.isfinite(steps) else 0
         if n < 1 or abs(steps - n) > 1e-6 * n:
@@ -164,160 +181,21 @@ class HexapodPlant:
                              f"{self.dt_s:g} s, got {duration_s!r}")
         self._run(ls, lsd, n)
 
-    def _run(self, ls: list[float], lsd: list[float], n: int) -> None:
-        """``n`` control periods on plain floats (hot loop: no numpy, no temporaries)."""
-        sqrt = math.sqrt
-        sin = math.sin
-        cos = math.cos
-        dt = self.dt_s
-        half_dt = 0.5 * dt
-        g = self.gains
-        kp = g.kp_n_per_m
-        kidt = g.ki_n_per_m_s * dt
-        kd = g.kd_n_s_per_m
-        fmax = g.max_force_n
-        minv_dt = dt / self.body.mass_kg
-        gdt = self.gravity_m_s2 * dt
-        j00, j01, j02, j10, j11, j12, j20, j21, j22 = self._inv_inertia
-        ccx, ccy, ccz = self._com_b
-        cx, cy, cz = self._c
-        vx, vy, vz = self._v
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._r
-        hx, hy, hz = self._h
-        integ = self._integral
-        force = self._force
-        rows = tuple(zip(self._legs, ls, lsd, range(6), strict=True))
+    def _run(self, ls: np.ndarray, lsd: np.ndarray, n: int) -> None:
+        """``n`` control periods, the stages of the module docstring (each a compiled kernel)."""
+        x, motion, lengths, rates, jac = self._x, self._motion, self._lengths, self._rates, self._jacobian
+        error, error_rate, force, wrench = self._error, self._error_rate, self._force, self._wrench
+        law, params, state = self.controller.law, self.controller.params, self.controller.state
+        joints, com, inv_inertia = self._joints, self._com, self._inv_inertia_matrix
+        mass, gravity, dt = self.body.mass_kg, self.gravity_m_s2, self.dt_s
         for _ in range(n):
-            # Angular velocity omega = R I^-1 R^T L (base frame).
-            t0 = r00 * hx + r10 * hy + r20 * hz
-            t1 = r01 * hx + r11 * hy + r21 * hz
-            t2 = r02 * hx + r12 * hy + r22 * hz
-            s0 = j00 * t0 + j01 * t1 + j02 * t2
-            s1 = j10 * t0 + j11 * t1 + j12 * t2
-            s2 = j20 * t0 + j21 * t1 + j22 * t2
-            wx = r00 * s0 + r01 * s1 + r02 * s2
-            wy = r10 * s0 + r11 * s1 + r12 * s2
-            wz = r20 * s0 + r21 * s1 + r22 * s2
-            # CoM relative to the top origin, r_c = R c; origin position and velocity.
-            qcx = r00 * ccx + r01 * ccy + r02 * ccz
-            qcy = r10 * ccx + r11 * ccy + r12 * ccz
-            qcz = r20 * ccx + r21 * ccy + r22 * ccz
-            px = cx - qcx
-            py = cy - qcy
-            pz = cz - qcz
-            vox = vx - (wy * qcz - wz * qcy)
-            voy = vy - (wz * qcx - wx * qcz)
-            voz = vz - (wx * qcy - wy * qcx)
-            fx = fy = fz = nx = ny = nz = 0.0
-            for (ax, ay, az, bx, by, bz), lsi, lsdi, k in rows:
-                qx = r00 * bx + r01 * by + r02 * bz            # R b_i
-                qy = r10 * bx + r11 * by + r12 * bz
-                qz = r20 * bx + r21 * by + r22 * bz
-                lx = px + qx - ax                              # seed eq. (16)
-                ly = py + qy - ay
-                lz = pz + qz - az
-                ln = sqrt(lx * lx + ly * ly + lz * lz)
-                inv = 1.0 / ln
-                ux = lx * inv
-                uy = ly * inv
-                uz = lz * inv
-                # l_dot = u . (v + omega x R b)  (Jacobian row [u, R b x u])
-                ld = (ux * (vox + wy * qz - wz * qy) + uy * (voy + wz * qx - wx * qz)
-                      + uz * (voz + wx * qy - wy * qx))
-                e = lsi - ln
-                ed = lsdi - ld
-                ii = integ[k]
-                it = ii + kidt * e
-                f = kp * e + it + kd * ed                      # PID, seed sec. 3
-                if f > fmax:
-                    if e > 0.0:                                # conditional integration: hold I
-                        f = kp * e + ii + kd * ed
-                        f = fmax if f > fmax else (-fmax if f < -fmax else f)
-                    else:
-                        ii = it
-                        f = fmax
-                elif f < -fmax:
-                    if e < 0.0:
-                        f = kp * e + ii + kd * ed
-                        f = fmax if f > fmax else (-fmax if f < -fmax else f)
-                    else:
-                        ii = it
-                        f = -fmax
-                else:
-                    ii = it
-                integ[k] = ii
-                force[k] = f
-                fx += f * ux                                   # J^T F, seed eq. (19)
-                fy += f * uy
-                fz += f * uz
-                nx += f * (qy * uz - qz * uy)
-                ny += f * (qz * ux - qx * uz)
-                nz += f * (qx * uy - qy * ux)
-            # Newton at the CoM, semi-implicit Euler.
-            vx += fx * minv_dt
-            vy += fy * minv_dt
-            vz += fz * minv_dt - gdt
-            cx += vx * dt
-            cy += vy * dt
-            cz += vz * dt
-            # Euler about the CoM: dL/dt = n_o - r_c x f.
-            hx += (nx - (qcy * fz - qcz * fy)) * dt
-            hy += (ny - (qcz * fx - qcx * fz)) * dt
-            hz += (nz - (qcx * fy - qcy * fx)) * dt
-            # Free-rotation drift with the new L: omega = I_w^-1 L, and at the half step
-            # omega + dt/2 I_w^-1 (L x omega) (torque-free d(omega)/dt); R <- exp([omega dt]x) R.
-            t0 = r00 * hx + r10 * hy + r20 * hz
-            t1 = r01 * hx + r11 * hy + r21 * hz
-            t2 = r02 * hx + r12 * hy + r22 * hz
-            s0 = j00 * t0 + j01 * t1 + j02 * t2
-            s1 = j10 * t0 + j11 * t1 + j12 * t2
-            s2 = j20 * t0 + j21 * t1 + j22 * t2
-            wx = r00 * s0 + r01 * s1 + r02 * s2
-            wy = r10 * s0 + r11 * s1 + r12 * s2
-            wz = r20 * s0 + r21 * s1 + r22 * s2
-            gx = hy * wz - hz * wy
-            gy = hz * wx - hx * wz
-            gz = hx * wy - hy * wx
-            t0 = r00 * gx + r10 * gy + r20 * gz
-            t1 = r01 * gx + r11 * gy + r21 * gz
-            t2 = r02 * gx + r12 * gy + r22 * gz
-            s0 = (j00 * t0 + j01 * t1 + j02 * t2) * half_dt
-            s1 = (j10 * t0 + j11 * t1 + j12 * t2) * half_dt
-            s2 = (j20 * t0 + j21 * t1 + j22 * t2) * half_dt
-            ex = (wx + r00 * s0 + r01 * s1 + r02 * s2) * dt
-            ey = (wy + r10 * s0 + r11 * s1 + r12 * s2) * dt
-            ez = (wz + r20 * s0 + r21 * s1 + r22 * s2) * dt
-            th2 = ex * ex + ey * ey + ez * ez
-            if th2 < 1e-4:                                     # series, error < theta^6/5040
-                sa = 1.0 - th2 * (1.0 / 6.0 - th2 * (1.0 / 120.0))
-                ca = 0.5 - th2 * (1.0 / 24.0 - th2 * (1.0 / 720.0))
-            else:
-                th = sqrt(th2)
-                sa = sin(th) / th
-                ca = (1.0 - cos(th)) / th2
-            e00 = 1.0 + ca * (ex * ex - th2)
-            e11 = 1.0 + ca * (ey * ey - th2)
-            e22 = 1.0 + ca * (ez * ez - th2)
-            cxy = ca * ex * ey
-            cxz = ca * ex * ez
-            cyz = ca * ey * ez
-            e01 = cxy - sa * ez
-            e10 = cxy + sa * ez
-            e02 = cxz + sa * ey
-            e20 = cxz - sa * ey
-            e12 = cyz - sa * ex
-            e21 = cyz + sa * ex
-            r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
-                e00 * r00 + e01 * r10 + e02 * r20, e00 * r01 + e01 * r11 + e02 * r21,
-                e00 * r02 + e01 * r12 + e02 * r22,
-                e10 * r00 + e11 * r10 + e12 * r20, e10 * r01 + e11 * r11 + e12 * r21,
-                e10 * r02 + e11 * r12 + e12 * r22,
-                e20 * r00 + e21 * r10 + e22 * r20, e20 * r01 + e21 * r11 + e22 * r21,
-                e20 * r02 + e21 * r12 + e22 * r22)
-        self._c = [cx, cy, cz]
-        self._v = [vx, vy, vz]
-        self._h = [hx, hy, hz]
-        self._r = _orthonormalised(r00, r01, r02, r10, r11, r12, r20, r21, r22)
+            top_motion(x, com, inv_inertia, motion)                          # p, R, v_o, omega
+            leg_kinematics(motion, joints, lengths, rates, jac)              # seed eq. (16); l_dot = J [v_o; omega]
+            leg_errors(ls, lsd, lengths, rates, error, error_rate)           # e = l_set - l, e_dot
+            law(error, error_rate, dt, params, state, force)                 # the controller (PID: seed sec. 3)
+            leg_wrench(force, jac, wrench)                                   # J^T F, seed eq. (19)
+            rigid_body_step(x, wrench, com, inv_inertia, mass, gravity, dt)  # semi-implicit Euler
+        orthonormalise(x)
         self._time_s += n * dt
         self._snap = None
 
@@ -325,15 +203,15 @@ class HexapodPlant:
     def _snapshot(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Origin position, twist, leg lengths and leg rates of the current state (cached).
 
-        Once per sample, not per control period: the numpy kinematics, not the unrolled loop.
+        Once per sample, not per control period: the numpy kinematics, not the compiled stages.
         """
         if self._snap is not None:
             return self._snap
         rot = self.rotation
-        omega = rot @ (self._inv_inertia_matrix @ (rot.T @ np.array(self._h)))  # omega = R I^-1 R^T L
+        omega = rot @ (self._inv_inertia_matrix @ (rot.T @ self._x[15:18].copy()))  # omega = R I^-1 R^T L
         r_com = rot @ self.body.com_m
-        position = np.array(self._c) - r_com
-        twist = np.concatenate([np.array(self._v) - np.cross(omega, r_com), omega])
+        position = self._x[0:3].copy() - r_com
+        twist = np.concatenate([self._x[3:6].copy() - np.cross(omega, r_com), omega])
         geo = self.hexapod.geometry
         legs, _ = leg_vectors_from_rotation(geo, position, rot)  # seed eq. (16)
         rates = jacobian_from_rotation(geo, position, rot) @ twist  # l_dot = J [v; omega]
@@ -348,7 +226,7 @@ class HexapodPlant:
     @property
     def rotation(self) -> np.ndarray:
         """Top -> base rotation matrix, shape (3, 3)."""
-        return np.array(self._r).reshape(3, 3)
+        return self._x[6:15].reshape(3, 3).copy()
 
     @property
     def position_m(self) -> np.ndarray:
@@ -368,7 +246,7 @@ class HexapodPlant:
     @property
     def angular_momentum_n_m_s(self) -> np.ndarray:
         """Angular momentum [N m s] about the centre of mass, base frame, shape (3,)."""
-        return np.array(self._h)
+        return self._x[15:18].copy()
 
     @property
     def velocity(self) -> np.ndarray:
@@ -387,29 +265,16 @@ class HexapodPlant:
 
     @property
     def leg_forces_n(self) -> np.ndarray:
-        """Leg forces [N] applied during the latest control period (after ``reset``: the preload)."""
-        return np.array(self._force)
+        """Leg forces [N] applied during the latest control period (after ``reset``: the controller's first output)."""
+        return self._force.copy()
 
     @property
     def integral_n(self) -> np.ndarray:
-        """PID integrator states [N], shape (6,)."""
-        return np.array(self._integral)
+        """Controller state: for the PID its integrators [N], shape (6,)."""
+        return np.array(self.controller.state)
 
     @property
     def leg_state(self) -> np.ndarray:
         """Rows length [m], velocity [m/s], force [N] by legs 1..6 (contract.LEG_STATE_FIELDS), (3, 6)."""
         _, _, lengths, rates = self._snapshot()
         return np.array([lengths, rates, self._force])
-
-
-def _orthonormalised(r00: float, r01: float, r02: float, r10: float, r11: float, r12: float,
-                     r20: float, r21: float, r22: float) -> list[float]:
-    """Re-orthonormalise an almost orthonormal matrix (Gram-Schmidt on columns 0, 1, then z = x cross y)."""
-    n0 = 1.0 / math.sqrt(r00 * r00 + r10 * r10 + r20 * r20)
-    x0, x1, x2 = r00 * n0, r10 * n0, r20 * n0
-    d = x0 * r01 + x1 * r11 + x2 * r21
-    y0, y1, y2 = r01 - d * x0, r11 - d * x1, r21 - d * x2
-    n1 = 1.0 / math.sqrt(y0 * y0 + y1 * y1 + y2 * y2)
-    y0, y1, y2 = y0 * n1, y1 * n1, y2 * n1
-    z0, z1, z2 = x1 * y2 - x2 * y1, x2 * y0 - x0 * y2, x0 * y1 - x1 * y0
-    return [x0, y0, z0, x1, y1, z1, x2, y2, z2]

@@ -15,7 +15,7 @@ import dataclasses
 import numpy as np
 
 from shipvib_common.constants import STANDARD_GRAVITY_M_S2
-from shipvib_common.errors import ConfigError
+from shipvib_common.errors import ConfigError, DivergedError
 from shipvib_common.schema import Config, param
 from shipvib_platform.geometry import emotion_1500
 from shipvib_platform.pid import PidGains
@@ -70,12 +70,12 @@ class SampledPlant:
 
 
     def _check_bounded(self, t_ns: int) -> None:
-        """Raise FloatingPointError once a leg is a stroke from mid-stroke (half a stroke past its end)."""
+        """Raise DivergedError once a leg is a stroke from mid-stroke (half a stroke past its end)."""
         geometry = self.plant.hexapod.geometry
         lengths = self.plant.leg_state[0]
         # the model has no end stops: half a stroke beyond them is only reached by a diverging loop
         if not np.all(np.abs(lengths - geometry.mid_leg_length_m) <= geometry.stroke_m):
-            raise FloatingPointError(
+            raise DivergedError(
                 f"platform state diverged at t = {t_ns * 1e-9:.3f} s: leg lengths {np.round(lengths, 3)} m, "
                 f"stroke [{geometry.min_leg_length_m:.3f}, {geometry.max_leg_length_m:.3f}] m (check the PID gains)"
             )

@@ -3,7 +3,7 @@ import pytest
 
 from shipvib_platform.geometry import emotion_1500
 from shipvib_platform.kinematics import inverse_kinematics
-from shipvib_platform.pid import LegPid, PidGains
+from shipvib_platform.pid import LegPid, PidGains, pid_law
 from shipvib_platform.plant import HexapodPlant
 
 
@@ -62,9 +62,10 @@ def test_invalid_gains():
         LegPid().reset(np.ones(5))
 
 
-def test_plant_inlined_pid_matches_leg_pid():
-    # The plant runs the pid-module law on floats; drive both with the plant's own legs,
-    # including saturation (max force below the static load) and both anti-windup branches.
+def test_plant_forces_are_the_pid_of_its_leg_errors():
+    # The plant runs its controller's law on the errors of its own legs; drive a standalone LegPid
+    # with the plant's measured legs, including saturation (max force below the static load) and
+    # both anti-windup branches.
     hx = emotion_1500()
     gains = PidGains(5e4, 2e4, 4e3, max_force_n=4000.0)
     plant = HexapodPlant(hx, gains)
@@ -84,3 +85,65 @@ def test_plant_inlined_pid_matches_leg_pid():
         np.testing.assert_allclose(plant.integral_n, pid.integral_n, rtol=1e-9, atol=1e-6)
         saturated += int(np.sum(np.abs(f_ref) >= 4000.0))
     assert saturated > 50
+
+
+class TextbookPid:
+    """The per-leg PID of seed sec. 3 written out leg by leg, independently of ``pid_law``.
+
+    u = Kp e + I' + Kd e_dot with the candidate integral I' = I + Ki dt e (forward Euler). The
+    integral moves to I' unless the output is saturated and the error has the same sign as the
+    output (integrating would only push further into saturation); then the output uses the old I.
+    The force is u limited to [-F_max, F_max].
+    """
+
+    def __init__(self, gains, integral):
+        self.g = gains
+        self.integral = [float(i) for i in integral]
+        self.kept = {"held": 0, "unwound": 0}
+
+    def step(self, errors, rates, dt):
+        g = self.g
+        forces = []
+        for leg, (e, e_dot) in enumerate(zip(errors, rates, strict=True)):
+            candidate = self.integral[leg] + g.ki_n_per_m_s * dt * e
+            u = g.kp_n_per_m * e + candidate + g.kd_n_s_per_m * e_dot
+            saturated = abs(u) > g.max_force_n
+            winding_up = e * u > 0.0
+            if saturated and winding_up:
+                u = g.kp_n_per_m * e + self.integral[leg] + g.kd_n_s_per_m * e_dot
+                self.kept["held"] += 1
+            else:
+                self.integral[leg] = candidate
+                self.kept["unwound"] += int(saturated)
+            forces.append(max(-g.max_force_n, min(g.max_force_n, u)))
+        return forces
+
+
+@pytest.mark.parametrize("gains", [PidGains(5e4, 2e4, 4e3, max_force_n=3e3), PidGains(5e4, 0.0, 4e3, max_force_n=2e3),
+                                   PidGains(1e5, 5e4, 0.0, max_force_n=5e3), PidGains()])
+def test_pid_kernel_is_the_textbook_pid_bit_for_bit(gains):
+    rng = np.random.default_rng(3)
+    reference = TextbookPid(gains, np.zeros(6))
+    pid = LegPid(gains)
+    e, ed = np.zeros(6), np.zeros(6)
+    for k in range(3000):
+        if k % 300 == 0:  # integrators restarted beyond the limit now and then: they must unwind
+            preload = rng.uniform(-8e3, 8e3, 6)
+            pid.reset(preload)
+            reference.integral = preload.tolist()
+        e = 0.98 * e + rng.normal(0.0, 5e-3, 6)       # wandering errors, now and then far out
+        ed = rng.normal(0.0, 0.05, 6)
+        dt = (1e-3, 5e-4, 1e-2)[k % 3]
+        forces = pid.update(e, ed, dt)
+        expected = reference.step(e.tolist(), ed.tolist(), dt)
+        assert np.array_equal(forces, expected), (k, forces, expected)
+        assert np.array_equal(pid.integral_n, reference.integral), k
+    if gains.max_force_n < 1e4:  # both branches of the anti-windup rule ran
+        assert reference.kept["held"] > 100 and reference.kept["unwound"] > 20
+
+
+def test_pid_kernel_runs_on_any_number_of_legs():
+    gains = np.array([2.0, 0.0, 0.0, 10.0])
+    integral, force = np.zeros(3), np.zeros(3)
+    pid_law(np.array([1.0, -20.0, 3.0]), np.zeros(3), 1e-3, gains, integral, force)
+    np.testing.assert_array_equal(force, [2.0, -10.0, 6.0])

@@ -1,8 +1,10 @@
 import numpy as np
 import pytest
+from numba import njit
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from shipvib_common.errors import DivergedError
 from shipvib_common.rotation import rotation_matrix, skew
 from shipvib_platform.dynamics import forward_dynamics, static_leg_forces, top_rigid_body
 from shipvib_platform.geometry import emotion_1500
@@ -123,27 +125,84 @@ def test_steady_state_error_without_integral_heave():
     assert sag == pytest.approx(M * G / k_heave, rel=2 * sag / GEO.min_leg_length_m)
 
 
+def _deflection(plant, p0, a0):
+    """[position change; rotation vector] of the plant's pose from (p0, a0), small angles."""
+    d_r = plant.rotation @ rotation_matrix(*a0).T
+    rotvec = 0.5 * np.array([d_r[2, 1] - d_r[1, 2], d_r[0, 2] - d_r[2, 0], d_r[1, 0] - d_r[0, 1]])
+    return np.concatenate([plant.position_m - p0, rotvec])
+
+
+def _predicted_sag(stiffness, p0, a0, g):
+    """K^-1 W_g with K = J^T diag(k) J and W_g = [m g; r_c x m g] the gravity wrench about the top origin,
+    and the tolerance of the second-order remainder (~ |deflection| / l_min relative)."""
+    jac = jacobian(GEO, p0, a0)
+    fg = np.array([0.0, 0.0, -M * g])
+    w_g = np.concatenate([fg, np.cross(rotation_matrix(*a0) @ BODY.com_m, fg)])
+    predicted = np.linalg.solve(jac.T @ np.diag(stiffness) @ jac, w_g)
+    return predicted, 2 * np.linalg.norm(predicted[:3]) / GEO.min_leg_length_m * np.abs(predicted).max()
+
+
+P_TILTED, A_TILTED = np.array([0.05, -0.03, 1.62]), np.array([0.05, -0.04, 0.1])
+
+
 def test_steady_state_error_without_integral_six_dof():
     # Small load (g / 100, sag ~ 1 mm) at a tilted, offset pose: deflection = K^-1 W_g with
     # K = J^T Kp J and W_g = [m g; r_c x m g] the gravity wrench about the top origin.
     g_small = G / 100
     gains = PidGains(ki_n_per_m_s=0.0)
-    p0, a0 = np.array([0.05, -0.03, 1.62]), np.array([0.05, -0.04, 0.1])
     plant = HexapodPlant(HX, gains, gravity_m_s2=g_small)
-    plant.reset(p0, a0, preload=False)
-    _hold(plant, p0, a0, 30.0)
-    r0 = rotation_matrix(*a0)
-    d_r = plant.rotation @ r0.T
-    rotvec = 0.5 * np.array([d_r[2, 1] - d_r[1, 2], d_r[0, 2] - d_r[2, 0], d_r[1, 0] - d_r[0, 1]])
-    deflection = np.concatenate([plant.position_m - p0, rotvec])
-    jac = jacobian(GEO, p0, a0)
-    fg = np.array([0.0, 0.0, -M * g_small])
-    w_g = np.concatenate([fg, np.cross(r0 @ BODY.com_m, fg)])
-    predicted = np.linalg.solve(gains.kp_n_per_m * jac.T @ jac, w_g)
-    # Second-order remainder ~ |deflection| / l_min relative.
-    tol = 2 * np.linalg.norm(predicted[:3]) / GEO.min_leg_length_m * np.abs(predicted).max()
-    np.testing.assert_allclose(deflection, predicted, atol=tol)
+    plant.reset(P_TILTED, A_TILTED, preload=False)
+    _hold(plant, P_TILTED, A_TILTED, 30.0)
+    predicted, tol = _predicted_sag(np.full(6, gains.kp_n_per_m), P_TILTED, A_TILTED, g_small)
+    np.testing.assert_allclose(_deflection(plant, P_TILTED, A_TILTED), predicted, atol=tol)
     assert np.linalg.norm(plant.velocity) < 1e-9  # settled
+
+
+@njit
+def _spring_damper_law(error_m, error_rate_m_s, dt_s, params, state, force_n):
+    # F_i = k_i e_i + c_i e_dot_i: a different stiffness on every leg, no integrator, no limit
+    for i in range(6):
+        force_n[i] = params[i] * error_m[i] + params[6 + i] * error_rate_m_s[i]
+
+
+class SpringDamper:
+    """A custom Controller: leg springs and dampers (stateless; ignores the preload)."""
+
+    def __init__(self, stiffness_n_per_m, damping_n_s_per_m):
+        self.law = _spring_damper_law
+        self.params = np.concatenate([stiffness_n_per_m, damping_n_s_per_m]).astype(float)
+        self.state = np.zeros(0)
+        self.resets = 0
+
+    def reset(self, preload_force_n=None):
+        self.resets += 1
+        return np.zeros(6)
+
+
+def test_a_custom_controller_drives_the_plant():
+    # Unequal leg springs (3..8e4 N/m), no preload: the top sags to K^-1 W_g with K = J^T diag(k) J,
+    # a static result no per-leg PID with one gain would give.
+    g_small = G / 100
+    stiffness = np.linspace(3e4, 8e4, 6)
+    controller = SpringDamper(stiffness, np.full(6, 4e3))
+    plant = HexapodPlant(HX, gravity_m_s2=g_small, controller=controller)
+    assert plant.controller is controller and controller.resets == 1  # the constructor's reset
+    plant.reset(P_TILTED, A_TILTED, preload=True)
+    assert controller.resets == 2
+    np.testing.assert_array_equal(plant.leg_forces_n, 0.0)  # its initial output, not the static forces
+    _hold(plant, P_TILTED, A_TILTED, 30.0)
+    predicted, tol = _predicted_sag(stiffness, P_TILTED, A_TILTED, g_small)
+    np.testing.assert_allclose(_deflection(plant, P_TILTED, A_TILTED), predicted, atol=tol)
+    uniform, _ = _predicted_sag(np.full(6, stiffness.mean()), P_TILTED, A_TILTED, g_small)
+    assert np.abs(uniform - predicted).max() > 10 * tol  # the unequal springs are what is measured
+    assert np.linalg.norm(plant.velocity) < 1e-9  # settled
+    ls = inverse_kinematics(GEO, P_TILTED, A_TILTED)
+    np.testing.assert_allclose(plant.leg_forces_n, stiffness * (ls - plant.leg_lengths_m), rtol=1e-6)
+    assert plant.integral_n.shape == (0,)  # the plant reports the controller's own state
+    with pytest.raises(ValueError, match="not both"):
+        HexapodPlant(HX, SEED, controller=controller)
+    with pytest.raises(ValueError, match="controller must be a Controller"):
+        HexapodPlant(HX, controller=object())
 
 
 def test_tracks_slow_heave_sinusoid():
@@ -223,7 +282,7 @@ def test_a_diverging_loop_is_stopped_with_a_clear_error():
     unstable = PidGains(kp_n_per_m=1e9, ki_n_per_m_s=0.0, kd_n_s_per_m=1e9, max_force_n=1e9)
     plant = build_plant(unstable, PlantSettings())
     neutral = np.full(6, GEO.mid_leg_length_m)
-    with pytest.raises(FloatingPointError, match=r"platform state diverged at t = .* \(check the PID gains\)"):
+    with pytest.raises(DivergedError, match=r"platform state diverged at t = .* \(check the PID gains\)"):
         for k in range(1000):
             plant.sample(k * 10_000_000, neutral + 0.01 * np.sin(0.01 * k))
     stable = build_plant(PidGains(), PlantSettings())
