@@ -30,7 +30,7 @@ N_LEGS = 6
 HULL_POINTS = "/ship/hull_points"  # latched: hull sample points (fields x_m, y_m; world ENU, mean position)
 RECORDER_READY = "/shipvib/recorder_ready"  # latched std_msgs/Bool: the recorder has matched every topic
 RECORDED = "/shipvib/recorded"  # std_msgs/UInt64: samples the recorder holds on every per-sample topic
-RUN_PARAMETERS = "/shipvib/run_parameters"  # latched std_msgs/String: the run's parameter files (YAML)
+RUN_PARAMETERS = "/shipvib/run_parameters"  # std_msgs/String, in the bag only: every node's parameters (YAML)
 
 HULL_POINT_FIELDS = ("x_m", "y_m")
 

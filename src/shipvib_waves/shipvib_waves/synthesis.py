@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from shipvib_common.errors import ConfigError
 from shipvib_waves.components import WaveComponents
 from shipvib_waves.config import ResolvedSea, SeaConfig
 from shipvib_waves.discretisation import discretise
@@ -33,7 +34,7 @@ def frequency_band(cfg: SeaConfig, sea: ResolvedSea | None = None) -> tuple[floa
     lo = cfg.omega_min_rad_s if cfg.omega_min_rad_s > 0.0 else lo
     hi = cfg.omega_max_rad_s if cfg.omega_max_rad_s > 0.0 else hi
     if not hi > lo:
-        raise ValueError(f"omega_max_rad_s must be greater than omega_min_rad_s, got band [{lo:g}, {hi:g}] "
+        raise ConfigError(f"omega_max_rad_s must be greater than omega_min_rad_s, got band [{lo:g}, {hi:g}] "
                          "rad/s (set both, or neither)")
     return lo, hi
 

@@ -5,12 +5,13 @@
                 [--params FILE]... [--bag DIR] [--report] [--print-commands] [--workspace DIR]
 
 Parameters come from the workspace's ``params/graph.yaml`` and ``params/case<N>.yaml``, then the
-``--level`` reset (the level's own Hs and modal Tp replace the case's), the ``--params`` files, and
-last the options, each mapped to its parameter in :data:`OPTIONS` and written to a parameter file
-in the run's directory, ``log/<run-id>/`` (the nodes' ROS logs go there too). Everything is checked before any node starts (a bad value or a misspelt
-name: one line, exit status 2). Each node is started as ``ros2 run <package> <executable>`` when
-``ros2`` is on PATH and as the colcon install executable (the file ``ros2 run`` would start)
-otherwise; the command lines are printed first (``--print-commands`` prints them and stops).
+``--level`` reset (the level's own Hs and modal Tp replace the case's), the ``--params`` files,
+and last the options, each mapped to its parameter in :data:`OPTIONS` and written to a
+parameter file in the run's directory, ``log/<run-id>/`` (the nodes' ROS logs go there too).
+Everything is checked before any node starts (a bad value or a misspelt name: one line, exit
+status 2). Each node is started as ``ros2 run <package> <executable>`` when ``ros2`` is on PATH
+and as the colcon install executable (the file ``ros2 run`` would start) otherwise; the command
+lines are printed first (``--print-commands`` prints them and stops).
 
 The run ends when the recorder has closed the bag; a node that exits first stops the run (exit
 status 1), and so does a recorder that closed the bag with samples missing; Ctrl-C, SIGTERM or a
@@ -39,6 +40,7 @@ from shipvib_common.schema import Spec, specs
 from shipvib_control.graph.configuration import check_param_files, config_of
 from shipvib_control.graph.domain import free_domain
 from shipvib_control.graph.supervisor import Supervisor
+from shipvib_waves.config import SeaConfig
 
 PROG = "shipvib-run"
 #: Exit statuses: the run is over and the bag complete; a node failed or the bag lost samples; an
@@ -197,12 +199,10 @@ class RunPlan:
 def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
              environ: dict[str, str] | None = None) -> RunPlan:
     """Check the options and the parameters, name the run, write its parameter files: ConfigError if refused."""
-    from shipvib_waves.config import SeaConfig
-
     workspace = find_workspace(args.workspace)
     root = workspace.parent
-    environ = dict(os.environ if environ is None else environ)
-    if not shutil.which("ros2", path=environ.get("PATH")) and not (workspace / "install" / "setup.sh").is_file():
+    env = domain_environment(dict(os.environ if environ is None else environ))
+    if not shutil.which("ros2", path=env.get("PATH")) and not (workspace / "install" / "setup.sh").is_file():
         raise ConfigError(f"no colcon install in {workspace / 'install'}: run 'make build' first")
     case_file = workspace / "params" / f"case{args.case}.yaml"
     if not case_file.is_file():
@@ -236,7 +236,6 @@ def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
     run_values = {**values, "run_id": run_id, "bag_path": str(bag), "params_files": recorded}
     files[-1].write_text(param_file_text(override_sections(run_values, graph), f"options of {PROG} for {run_id}"))
     configs = check_param_files(files, graph)
-    env = domain_environment(environ)
     env.setdefault("ROS_LOG_DIR", str(run_dir / "ros"))
     commands = [(f"{n.package}/{n.executable}", node_command(n, workspace, files, env)) for n in graph]
     return RunPlan(run_id, bag, run_dir, files, configs, commands, env)
@@ -252,8 +251,6 @@ def _say(text: str, stream=sys.stdout) -> None:
 
 def print_plan(plan: RunPlan) -> None:
     """The run's name, sea, domain and the per-node command lines."""
-    from shipvib_waves.config import SeaConfig
-
     _say(f"run {plan.run_id}")
     _say(f"sea: {config_of(plan.configs, SeaConfig).describe()}")
     _say(f"domain {plan.env['ROS_DOMAIN_ID']} ({plan.env['ROS_AUTOMATIC_DISCOVERY_RANGE']}), logs {plan.run_dir}")

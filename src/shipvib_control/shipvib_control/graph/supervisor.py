@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 
 #: How often the watch loop looks at the processes and the stop flag [s].
 POLL_S = 0.05
+#: How long a killed group may take to vanish (SIGKILL acts at once, the exit is asynchronous) [s].
+KILL_WAIT_S = 5.0
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
@@ -118,3 +120,6 @@ class Supervisor:
                 except ProcessLookupError:
                     pass
                 child.popen.wait()
+                gone = time.monotonic() + KILL_WAIT_S
+                while group_alive(child.pgid) and time.monotonic() < gone:
+                    time.sleep(POLL_S)

@@ -1,0 +1,122 @@
+"""The launcher's planning, without ROS: options -> parameters, checks, the run's files and commands."""
+
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+from shipvib_common.errors import ConfigError
+from shipvib_common.manifest import GRAPH
+from shipvib_control.graph import launcher
+from shipvib_control.graph.configuration import check_param_files, config_of
+from shipvib_waves.config import SeaConfig
+
+PARAMS = Path(__file__).resolve().parents[3] / "ros2_ws" / "params"
+OPTION = {o.flag: o for o in launcher.OPTIONS}
+SPECS = launcher.declared_specs()
+
+
+@pytest.fixture
+def workspace(tmp_path):
+    """A copy of the workspace's parameter files with an (empty) install, under tmp_path."""
+    ws = tmp_path / "ros2_ws"
+    (ws / "params").mkdir(parents=True)
+    for f in PARAMS.glob("*.yaml"):
+        (ws / "params" / f.name).write_text(f.read_text())
+    (ws / "install").mkdir()
+    (ws / "install" / "setup.sh").write_text("")
+    return ws
+
+
+def plan(workspace, *argv, environ=None):
+    args = launcher.parse_args(["--workspace", str(workspace), *argv])
+    return launcher.plan_run(args, environ=environ if environ is not None else {"PATH": "/nonexistent"})
+
+
+def test_heading_in_degrees_becomes_direction_rad_checked_by_its_schema():
+    assert launcher.option_value(OPTION["--heading"], "90", SPECS["direction_rad"]) == math.pi / 2
+    with pytest.raises(ConfigError, match=r"^--heading '400' deg: direction_rad must be in \[-6.28319, 6.28319\] "
+                                          r"rad, got 6.98"):
+        launcher.option_value(OPTION["--heading"], "400", SPECS["direction_rad"])
+
+
+@pytest.mark.parametrize(("flag", "text", "message"), [
+    ("--hs", "four", "--hs 'four': must be a finite number"),
+    ("--hs", "inf", "--hs 'inf': must be a finite number"),
+    ("--seed", "1.5", "--seed '1.5': must be a whole number"),
+    ("--spectrum", "", "--spectrum '': spectrum must be one of bretschneider"),
+    ("--duration", "-5", "--duration '-5': duration_s must be in (0, 86400] s"),
+])
+def test_a_bad_option_value_names_the_option_and_its_parameter(flag, text, message):
+    with pytest.raises(ConfigError) as err:
+        launcher.option_value(OPTION[flag], text, SPECS[OPTION[flag].parameter])
+    assert str(err.value).startswith(message)
+
+
+def test_overrides_go_to_the_section_of_every_node_that_declares_them():
+    sections = launcher.override_sections({"sample_rate_hz": 50.0, "hs_m": 3.0, "bag_path": "b"})
+    assert sections == {"recorder": {"bag_path": "b"},
+                        "hexapod_plant": {"sample_rate_hz": 50.0},
+                        "signal_conditioner": {"sample_rate_hz": 50.0},
+                        "wave_generator": {"hs_m": 3.0, "sample_rate_hz": 50.0}}
+    with pytest.raises(ConfigError, match="no node of the graph declares gravty"):
+        launcher.override_sections({"gravty": 0.0})
+
+
+def test_a_plan_names_the_run_after_its_sea_and_writes_what_every_node_reads(workspace):
+    p = plan(workspace, "--case", "2", "--level", "5", "--tp", "10", "--seed", "4", "--duration", "7")
+    assert p.run_id.endswith("-bretschneider-hs3.25-tp10-h90-seed4")  # Bales 1983 level 5: Hs 3.25 m
+    assert p.bag == workspace.parent / "bags" / p.run_id and not p.bag.exists()
+    assert p.run_dir == workspace.parent / "log" / p.run_id
+    names = [f.name for f in p.param_files]
+    assert names == ["graph.yaml", "case2.yaml", "level.yaml", "overrides.yaml"]
+    # what the nodes will read resolves to the options, whatever the case file said
+    sea = config_of(check_param_files(p.param_files), SeaConfig)
+    assert (sea.level, sea.tp_s, sea.seed, sea.resolve().hs_m) == (5, 10.0, 4, 3.25)
+    overrides = yaml.safe_load((p.run_dir / "overrides.yaml").read_text())
+    assert overrides["recorder"]["ros__parameters"]["bag_path"] == str(p.bag)
+    assert overrides["recorder"]["ros__parameters"]["params_files"] == [str(f) for f in p.param_files]
+    assert overrides["wave_generator"]["ros__parameters"]["run_id"] == p.run_id
+    assert [argv[0].rsplit("/", 1)[-1] for _, argv in p.commands] == [n.executable for n in GRAPH]
+    assert p.env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST" and p.env["ROS_LOG_DIR"] == str(p.run_dir / "ros")
+
+
+def test_ros2_run_is_used_when_there_is_one(workspace, tmp_path):
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    (bin_dir / "ros2").write_text("#!/bin/sh\n")
+    (bin_dir / "ros2").chmod(0o755)
+    p = plan(workspace, environ={"PATH": str(bin_dir)})
+    assert [argv[:4] for _, argv in p.commands] == [["ros2", "run", n.package, n.executable] for n in GRAPH]
+
+
+@pytest.mark.parametrize(("argv", "environ", "message"), [
+    (["--case", "9"], {}, "--case must be one of 1, 2, got '9'"),
+    (["--params", "/no/such.yaml"], {}, "--params: no such file: /no/such.yaml"),
+    (["--hs", "29", "--tp", "4"], {}, "hs_m must give a steepness"),
+    ([], {"ROS_DOMAIN_ID": "300"}, "ROS_DOMAIN_ID must be a whole number in [0, 232], got '300'"),
+    ([], {"ROS_DOMAIN_ID": "abc"}, "ROS_DOMAIN_ID must be a whole number in [0, 232], got 'abc'"),
+])
+def test_a_refused_plan_starts_nothing(workspace, argv, environ, message):
+    with pytest.raises(ConfigError) as err:
+        plan(workspace, *argv, environ={"PATH": "/nonexistent", **environ})
+    assert message in str(err.value)
+    assert not (workspace.parent / "bags").exists() and not (workspace.parent / "log").exists()
+
+
+def test_an_existing_bag_is_refused(workspace, tmp_path):
+    with pytest.raises(ConfigError, match="exists already"):
+        plan(workspace, "--bag", str(tmp_path))
+
+
+def test_a_workspace_without_an_install_is_refused(workspace):
+    (workspace / "install" / "setup.sh").unlink()
+    with pytest.raises(ConfigError, match="run 'make build' first"):
+        plan(workspace)
+
+
+def test_the_stop_grace_time_is_a_number_of_seconds():
+    assert launcher.grace_seconds({}) == 20.0 and launcher.grace_seconds({"SHIPVIB_STOP_GRACE_S": "2.5"}) == 2.5
+    with pytest.raises(ConfigError, match="SHIPVIB_STOP_GRACE_S must be a number of seconds >= 0, got 'soon'"):
+        launcher.grace_seconds({"SHIPVIB_STOP_GRACE_S": "soon"})
