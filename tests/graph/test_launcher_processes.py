@@ -126,13 +126,19 @@ def test_bad_option_is_refused_before_any_node_starts(built, tmp_path, args, mes
 
 
 def start_long_run(bag, env: dict) -> subprocess.Popen:
-    """Start an hour-long run in its own process group; return once the wave generator is under way."""
+    """Start an hour-long run in its own process group; return once the wave generator and the recorder are under way.
+
+    (A node stopped while it is still importing its modules dies at once, before it has made anything.)
+    """
     proc = subprocess.Popen(
         [str(SCRIPT), "--duration", "3600", "--bag", str(bag), "--log-dir", str(bag.parent / "log")],
         cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
     )
+    under_way = {"wave generator": False, "recorder": False}
     for line in proc.stdout:
-        if "wave_generator" in line and "lockstep" in line:
+        under_way["wave generator"] |= "[wave_generator]" in line and "lockstep" in line
+        under_way["recorder"] |= "[recorder]" in line and "recording to" in line
+        if all(under_way.values()):
             break
     return proc
 

@@ -16,7 +16,8 @@ lines are printed first (``--print-commands`` prints them and stops).
 The run ends when the recorder has closed the bag; a node that exits first stops the run (exit
 status 1), and so does a recorder that closed the bag with samples missing; Ctrl-C, SIGTERM or a
 closed terminal stop every node with the bag closed (exit status 130). The bag's path is printed
-in every case (``bag: <path>``).
+in every case (``bag: <path>``; ``bag: none (...)`` if the run stopped before the recorder had
+created it).
 """
 
 from __future__ import annotations
@@ -279,7 +280,10 @@ def supervise(plan: RunPlan, graph: tuple[NodeSpec, ...] = GRAPH, grace_s: float
             else:
                 code = EXIT_OK
         sup.stop_all()
-    _say(f"bag: {plan.bag}")
+    if plan.bag.exists():
+        _say(f"bag: {plan.bag}")
+    else:  # stopped (or failed) before the recorder had created the bag
+        _say(f"bag: none ({plan.bag} was never created)")
     return code
 
 
