@@ -59,9 +59,10 @@ class Spec:
         lb = "(" if self.low_open else "["
         rb = ")" if self.high_open else "]"
         unit = f" {self.unit}" if self.unit else ""
-        if self.kind is int:
-            return f"{lb}{int(self.low)}, {int(self.high)}{rb}{unit}"
-        return f"{lb}{self.low:g}, {self.high:g}{rb}{unit}"
+        def bound(x: float) -> str:
+            return str(int(x)) if self.kind is int and math.isfinite(x) else f"{x:g}"
+
+        return f"{lb}{bound(self.low)}, {bound(self.high)}{rb}{unit}"
 
     @property
     def allowed(self) -> str:
@@ -113,14 +114,17 @@ class Spec:
             raise bad
         if not _is_number(value):
             raise bad
-        if self.kind is int:
-            if not float(value).is_integer():
-                raise bad
-            number: float | int = int(value)  # compared as an integer: a seed may be 2**63 - 1
-        else:
-            number = float(value)
-            if math.isnan(number):
-                raise bad
+        try:
+            if self.kind is int:
+                if not float(value).is_integer():
+                    raise bad
+                number: float | int = int(value)  # compared as an integer: a seed may be 2**63 - 1
+            else:
+                number = float(value)
+        except OverflowError:  # an integer beyond any float
+            raise bad from None
+        if self.kind is float and math.isnan(number):
+            raise bad
         if self.unset is not None and number == self.unset:
             return number
         above = number > self.low if self.low_open else number >= self.low
