@@ -1,0 +1,44 @@
+"""Motion of a point fixed on a rigid body: the lever-arm transform.
+
+A point P sits at ``r`` (body frame, e.g. FLU from the ship's CG) on a body whose reference point
+G moves with position p, velocity v and acceleration a (world frame), rotation R (body -> world),
+angular velocity omega and angular acceleration alpha (world frame). With rho = R r, the point's
+position, velocity and acceleration are (Fossen 2011, eqs. (2.93), (2.94); any rigid-body
+kinematics text):
+
+    p_P = p + rho
+    v_P = v + omega x rho
+    a_P = a + alpha x rho + omega x (omega x rho)      (Euler and centripetal terms)
+
+Its orientation is the body's. Every function takes arrays with leading dimensions (samples).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+
+def lever(rotation: ArrayLike, point_body_m: ArrayLike) -> np.ndarray:
+    """rho = R r [m]: the point relative to the reference point, in the world frame, shape (..., 3)."""
+    return np.einsum("...ij,j->...i", np.asarray(rotation, dtype=float), np.asarray(point_body_m, dtype=float))
+
+
+def point_position(position_m: ArrayLike, rotation: ArrayLike, point_body_m: ArrayLike) -> np.ndarray:
+    """p_P = p + R r [m], world frame."""
+    return np.asarray(position_m, dtype=float) + lever(rotation, point_body_m)
+
+
+def point_velocity(velocity_m_s: ArrayLike, omega_rad_s: ArrayLike, rotation: ArrayLike,
+                   point_body_m: ArrayLike) -> np.ndarray:
+    """v_P = v + omega x (R r) [m/s], world frame (omega in the world frame)."""
+    return np.asarray(velocity_m_s, dtype=float) + np.cross(omega_rad_s, lever(rotation, point_body_m))
+
+
+def point_acceleration(acceleration_m_s2: ArrayLike, omega_rad_s: ArrayLike, alpha_rad_s2: ArrayLike,
+                       rotation: ArrayLike, point_body_m: ArrayLike) -> np.ndarray:
+    """a_P = a + alpha x rho + omega x (omega x rho) [m/s^2], rho = R r, world frame."""
+    rho = lever(rotation, point_body_m)
+    omega = np.asarray(omega_rad_s, dtype=float)
+    return (np.asarray(acceleration_m_s2, dtype=float) + np.cross(alpha_rad_s2, rho)
+            + np.cross(omega, np.cross(omega, rho)))
