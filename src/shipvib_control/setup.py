@@ -23,6 +23,7 @@ setup(
             'shipvib-report = shipvib_control.bag.report:main',
             'shipvib-offline = shipvib_control.graph.offline:main',
             'shipvib-run = shipvib_control.graph.launcher:main',
+            'shipvib-motion = shipvib_control.motion.cli:main',
         ],
     },
 )
