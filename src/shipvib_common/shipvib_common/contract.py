@@ -32,6 +32,14 @@ RECORDER_READY = "/shipvib/recorder_ready"  # latched std_msgs/Bool: the recorde
 RECORDED = "/shipvib/recorded"  # std_msgs/UInt64: samples the recorder holds on every per-sample topic
 RUN_PARAMETERS = "/shipvib/run_parameters"  # std_msgs/String, in the bag only: every node's parameters (YAML)
 
+# The motion of a point P on board, fixed at ``point_m`` (body FLU, from the CG) of ship_motion: one message
+# per /ship/pose, same stamp, all in the world frame (lever-arm transform, ``shipvib_common.lever_arm``).
+SHIP_POINT_POSE = "/ship/point/pose"  # PoseStamped: P's position p + R r [m]; orientation the ship's
+SHIP_POINT_TWIST = "/ship/point/twist"  # TwistStamped: linear v + omega x R r [m/s]; angular omega [rad/s]
+SHIP_POINT_ACCEL = "/ship/point/accel"  # AccelStamped: linear a + alpha x rho + omega x (omega x rho)
+#                                         [m/s^2], rho = R r; angular alpha [rad/s^2]
+SHIP_POINT_TOPICS = (SHIP_POINT_POSE, SHIP_POINT_TWIST, SHIP_POINT_ACCEL)
+
 HULL_POINT_FIELDS = ("x_m", "y_m")
 
 #: Message type of every recorded topic.
@@ -46,11 +54,15 @@ TOPIC_TYPES = {
     HULL_POINTS: "std_msgs/msg/Float64MultiArray",
     RUN_COMPLETE: "std_msgs/msg/UInt64",
     RUN_PARAMETERS: "std_msgs/msg/String",
+    SHIP_POINT_POSE: "geometry_msgs/msg/PoseStamped",
+    SHIP_POINT_TWIST: "geometry_msgs/msg/TwistStamped",
+    SHIP_POINT_ACCEL: "geometry_msgs/msg/AccelStamped",
 }
 
-#: The seven contract topics carry one message per sample of a run.
+#: The seven contract topics and the three of the point on board carry one message per sample of a run.
 PER_SAMPLE_TOPICS = (
     CLOCK, WAVE_ELEVATION, SHIP_POSE, PLATFORM_REFERENCE, LEG_SETPOINTS, PLATFORM_POSE, LEG_STATE,
+    *SHIP_POINT_TOPICS,
 )
 
 #: A Float64MultiArray has no header: its k-th message takes the stamp of the k-th message

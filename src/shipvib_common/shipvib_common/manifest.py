@@ -102,7 +102,7 @@ GRAPH: tuple[NodeSpec, ...] = (
         "ship_motion", "shipvib_ship", "ship_motion", "shipvib_ship.ship_motion:ShipMotionNode",
         ("shipvib_ship.config:ShipConfig",),
         inputs=(contract.CLOCK, contract.WAVE_ELEVATION),
-        outputs=(contract.SHIP_POSE, contract.HULL_POINTS),
+        outputs=(contract.SHIP_POSE, *contract.SHIP_POINT_TOPICS, contract.HULL_POINTS),
     ),
     NodeSpec(
         "wave_generator", "shipvib_waves", "wave_generator", "shipvib_waves.wave_generator:WaveGenerator",

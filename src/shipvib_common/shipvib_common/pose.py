@@ -1,14 +1,24 @@
-"""geometry_msgs/PoseStamped <-> (position, roll-pitch-yaw) and integer-nanosecond stamps."""
+"""geometry_msgs stamped messages <-> numpy, and integer-nanosecond stamps.
+
+PoseStamped <-> (position, ZYX roll-pitch-yaw); TwistStamped and AccelStamped <-> (linear, angular)
+vectors. Every field is written as a Python float (a float64 passes unchanged), so a receiver
+decodes exactly the numbers the sender computed (angles apart: they travel as a quaternion).
+"""
 
 from __future__ import annotations
 
+from typing import Any, TypeVar
+
 import numpy as np
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import AccelStamped, PoseStamped, TwistStamped
+from numpy.typing import ArrayLike
 
 from shipvib_common.rotation import euler_from_quaternion, quaternion_from_euler
 
 NS_PER_S = 1_000_000_000
+
+M = TypeVar("M")
 
 
 def stamp_from_ns(t_ns: int) -> Time:
@@ -21,13 +31,27 @@ def ns_from_stamp(stamp: Time) -> int:
     return stamp.sec * NS_PER_S + stamp.nanosec
 
 
-def pose_stamped(t_ns: int, frame_id: str, position_m: np.ndarray, rpy_rad: np.ndarray) -> PoseStamped:
-    """A PoseStamped at time ``t_ns`` [ns]: position [m] and ZYX roll-pitch-yaw [rad] as a quaternion."""
-    msg = PoseStamped()
+def _stamped(msg: M, t_ns: int, frame_id: str) -> M:
+    """``msg`` with its header set: stamp ``t_ns`` [ns], ``frame_id``."""
     msg.header.stamp = stamp_from_ns(t_ns)
     msg.header.frame_id = frame_id
-    p = msg.pose.position
-    p.x, p.y, p.z = (float(v) for v in position_m)
+    return msg
+
+
+def _set_xyz(target: Any, values: ArrayLike) -> None:
+    """Write three values into the ``x``, ``y``, ``z`` fields of a Point or Vector3, as Python floats."""
+    target.x, target.y, target.z = (float(v) for v in values)
+
+
+def _xyz(source: Any) -> np.ndarray:
+    """The ``x``, ``y``, ``z`` fields of a Point or Vector3, shape (3,)."""
+    return np.array([source.x, source.y, source.z])
+
+
+def pose_stamped(t_ns: int, frame_id: str, position_m: np.ndarray, rpy_rad: np.ndarray) -> PoseStamped:
+    """A PoseStamped at time ``t_ns`` [ns]: position [m] and ZYX roll-pitch-yaw [rad] as a quaternion."""
+    msg = _stamped(PoseStamped(), t_ns, frame_id)
+    _set_xyz(msg.pose.position, position_m)
     qx, qy, qz, qw = quaternion_from_euler(*rpy_rad)
     o = msg.pose.orientation
     o.x, o.y, o.z, o.w = float(qx), float(qy), float(qz), float(qw)
@@ -36,6 +60,31 @@ def pose_stamped(t_ns: int, frame_id: str, position_m: np.ndarray, rpy_rad: np.n
 
 def pose_of(msg: PoseStamped) -> tuple[np.ndarray, np.ndarray]:
     """Position [m] and ZYX roll-pitch-yaw [rad] of a PoseStamped."""
-    p = msg.pose.position
     o = msg.pose.orientation
-    return np.array([p.x, p.y, p.z]), euler_from_quaternion([o.x, o.y, o.z, o.w])
+    return _xyz(msg.pose.position), euler_from_quaternion([o.x, o.y, o.z, o.w])
+
+
+def twist_stamped(t_ns: int, frame_id: str, linear_m_s: ArrayLike, angular_rad_s: ArrayLike) -> TwistStamped:
+    """A TwistStamped at time ``t_ns`` [ns]: linear velocity [m/s] and angular velocity [rad/s]."""
+    msg = _stamped(TwistStamped(), t_ns, frame_id)
+    _set_xyz(msg.twist.linear, linear_m_s)
+    _set_xyz(msg.twist.angular, angular_rad_s)
+    return msg
+
+
+def accel_stamped(t_ns: int, frame_id: str, linear_m_s2: ArrayLike, angular_rad_s2: ArrayLike) -> AccelStamped:
+    """An AccelStamped at time ``t_ns`` [ns]: linear acceleration [m/s^2] and angular acceleration [rad/s^2]."""
+    msg = _stamped(AccelStamped(), t_ns, frame_id)
+    _set_xyz(msg.accel.linear, linear_m_s2)
+    _set_xyz(msg.accel.angular, angular_rad_s2)
+    return msg
+
+
+def twist_of(msg: TwistStamped) -> tuple[np.ndarray, np.ndarray]:
+    """Linear [m/s] and angular [rad/s] velocity of a TwistStamped."""
+    return _xyz(msg.twist.linear), _xyz(msg.twist.angular)
+
+
+def accel_of(msg: AccelStamped) -> tuple[np.ndarray, np.ndarray]:
+    """Linear [m/s^2] and angular [rad/s^2] acceleration of an AccelStamped."""
+    return _xyz(msg.accel.linear), _xyz(msg.accel.angular)

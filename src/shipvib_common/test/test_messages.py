@@ -2,7 +2,16 @@ import numpy as np
 import pytest
 
 from shipvib_common.multiarray import labelled_table, labelled_vector, table_of, vector_of
-from shipvib_common.pose import ns_from_stamp, pose_of, pose_stamped, stamp_from_ns
+from shipvib_common.pose import (
+    accel_of,
+    accel_stamped,
+    ns_from_stamp,
+    pose_of,
+    pose_stamped,
+    stamp_from_ns,
+    twist_of,
+    twist_stamped,
+)
 from shipvib_common.rotation import wire_rpy
 
 
@@ -45,3 +54,15 @@ def test_pose_round_trip_and_wire_rpy():
     np.testing.assert_array_equal(position, [1.0, -2.0, 3.0])
     np.testing.assert_allclose(decoded, rpy, atol=1e-14)
     np.testing.assert_array_equal(wire_rpy(rpy), decoded)  # the offline runner's model of the wire is exact
+
+
+@pytest.mark.parametrize(("build", "parse", "body"), [(twist_stamped, twist_of, "twist"),
+                                                      (accel_stamped, accel_of, "accel")])
+def test_twist_and_accel_round_trip_exactly(build, parse, body):
+    linear, angular = np.array([0.1, -2.0, 1.0 / 3.0]), np.array([np.pi, -1e-300, 7.0])
+    msg = build(2**40 + 7, "world", linear, angular)
+    assert msg.header.frame_id == "world" and ns_from_stamp(msg.header.stamp) == 2**40 + 7
+    assert type(getattr(msg, body).linear.x) is float  # Python floats, as pose_stamped writes them
+    got_linear, got_angular = parse(msg)
+    np.testing.assert_array_equal(got_linear, linear)  # float64 passes unchanged
+    np.testing.assert_array_equal(got_angular, angular)

@@ -4,6 +4,10 @@ The seed's processing (section 3.2-3.3): "X and Y channel signals [processed] in
 oscillations, while the Z channel is regulated for the maximum motion capability" of the
 eMotion-1500, angles passed. Per sample:
 
+0. the point on board: with ``point_m`` = r (body FLU, from the CG) not zero, the CG pose
+   (p, R) becomes the pose of that point, p + R r with the same orientation (lever-arm
+   transform, ``shipvib_common.lever_arm``; R of seed eq. (4)), so a recorded, replayed or
+   imported CG motion is reproduced at any point on board;
 1. washout: second-order high-pass of surge, sway, heave and yaw (removes the mean and the
    anchor drift; roll and pitch have a restoring moment and pass unfiltered), started in
    the steady state of the first pose so the ship's rest position is not a step;
@@ -21,11 +25,14 @@ import dataclasses
 import numpy as np
 
 from shipvib_common.errors import ConfigError
+from shipvib_common.lever_arm import point_position
+from shipvib_common.rotation import rotation_matrix
 from shipvib_common.schema import Config, param
 from shipvib_control.filters import HighPass
 from shipvib_control.limits import soft_limit
 from shipvib_platform.geometry import HexapodGeometry
 from shipvib_platform.kinematics import inverse_kinematics
+from shipvib_ship.config import check_point, point_param
 
 CUTOFF_RULE = "at most 0.1 * sample_rate_hz"
 
@@ -52,14 +59,16 @@ class ConditionerConfig(Config):
                                    low_open=True)
     knee: float = param(0.8, "fraction of a limit up to which the signal passes unchanged [-]", low=0.0, high=1.0,
                         low_open=True, high_open=True)
+    point_m: tuple = point_param()  # the same parameter as the ship's: one launcher option sets both
 
     def check(self) -> None:
-        """A washout cut-off well below the Nyquist frequency (a tenth of the sample rate)."""
+        """A washout cut-off well below the Nyquist frequency (a tenth of the sample rate); point_m."""
         for name in ("xy_cutoff_hz", "z_cutoff_hz", "yaw_cutoff_hz"):
             value = getattr(self, name)
             if value > 0.1 * self.sample_rate_hz:
                 raise ConfigError(f"{name} must be at most 0.1 * sample_rate_hz = {0.1 * self.sample_rate_hz:g} Hz, "
                                   f"got {value!r}")
+        check_point(self.point_m)
 
 
 class Conditioner:
@@ -83,6 +92,8 @@ class Conditioner:
         self._scale = np.array([c.xy_scale, c.xy_scale, c.z_scale, c.angle_scale, c.angle_scale, c.angle_scale])
         self._limit = np.array([c.xy_limit_m, c.xy_limit_m, c.z_limit_m] + [c.angle_limit_rad] * 3)
         self._neutral = np.array([0.0, 0.0, geometry.neutral_height_m])
+        # None at the CG: the CG pose passes as it is (bit for bit, no work)
+        self._point = np.array(c.point_m) if any(c.point_m) else None
         self._started = False
         self.limited_samples = 0
         self.clamped_samples = 0
@@ -90,12 +101,16 @@ class Conditioner:
     def step(self, position_m: np.ndarray, rpy_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Condition one ship pose (CG, world) into a platform reference and its leg set-points.
 
+        The pose is first moved to the point on board (``point_m``): position p + R r, same orientation.
+
         Returns
         -------
         ref_position_m : (3,) top-frame origin in platform_base [m]
         ref_rpy_rad : (3,) roll, pitch, yaw [rad]
         legs_m : (6,) leg-length set-points [m], within the stroke
         """
+        if self._point is not None:
+            position_m = point_position(position_m, rotation_matrix(*rpy_rad), self._point)
         pose = np.concatenate([position_m, rpy_rad])
         if not self._started:  # washout from the first pose: the ship's rest height is not a step
             self._washout.reset(pose)

@@ -1,7 +1,8 @@
 """Node ``signal_conditioner``: /ship/pose -> /platform/reference + /platform/leg_setpoints.
 
-Parameters: the fields of :class:`ConditionerConfig` (scales, washout cut-offs, limits).
-The platform is the eMotion-1500 (seed sec. 3.3). One reference and one set-point
+Parameters: the fields of :class:`ConditionerConfig` (scales, washout cut-offs, limits, and
+``point_m``, the point on board whose motion the platform reproduces: the core moves each CG
+pose there). The platform is the eMotion-1500 (seed sec. 3.3). One reference and one set-point
 message per ship pose, same stamp.
 """
 

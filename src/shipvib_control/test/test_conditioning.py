@@ -115,3 +115,36 @@ def test_ship_rest_height_is_not_a_step_for_the_platform():
     for _ in range(500):
         pos, _, _ = cond.step(np.array([0.0, 0.0, 1.31]), np.zeros(3))  # CG 1.31 m above the water
         assert abs(pos[2] - GEOMETRY.neutral_height_m) < 1e-12
+
+
+def test_a_point_on_board_is_conditioned_instead_of_the_cg():
+    # Unit scales, no washout (cut-off 0 passes unchanged), limits wide enough that the pose stays below the
+    # knee: the reference minus the neutral pose is the point's pose. A roll phi alone, R = Rx(phi) (seed eq. (4)):
+    # R r = (x, y cos phi - z sin phi, y sin phi + z cos phi) for r = (x, y, z); the orientation is the ship's.
+    cfg = ConditionerConfig(xy_scale=1.0, z_scale=1.0, xy_cutoff_hz=0.0, z_cutoff_hz=0.0, yaw_cutoff_hz=0.0,
+                            xy_limit_m=1.0, z_limit_m=1.0, angle_limit_rad=0.6, point_m=[0.1, 0.2, -1.0])
+    cond = Conditioner(cfg, GEOMETRY)
+    position, roll = np.array([0.0, -0.1, 1.0]), 0.1
+    expected = position + [0.1, 0.2 * np.cos(roll) + np.sin(roll), 0.2 * np.sin(roll) - np.cos(roll)]
+    for _ in range(3):
+        ref_position, ref_rpy, legs = cond.step(position, np.array([roll, 0.0, 0.0]))
+        np.testing.assert_allclose(ref_position - [0.0, 0.0, GEOMETRY.neutral_height_m], expected, rtol=0, atol=1e-15)
+        np.testing.assert_array_equal(ref_rpy, [roll, 0.0, 0.0])
+    assert cond.limited_samples == 0 and cond.clamped_samples == 0
+    np.testing.assert_allclose(legs, inverse_kinematics(GEOMETRY, ref_position, ref_rpy))
+
+
+def test_the_point_at_the_cg_passes_the_cg_pose_bit_for_bit():
+    at_cg = Conditioner(ConditionerConfig(), GEOMETRY)
+    explicit = Conditioner(ConditionerConfig(point_m=[0, 0, 0]), GEOMETRY)
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        position, rpy = rng.normal(0.0, 1.0, 3), rng.normal(0.0, 0.1, 3)
+        for a, b in zip(at_cg.step(position, rpy), explicit.step(position, rpy), strict=True):
+            np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("value", [[0.0, 1.0], [0.0, 0.0, 1e4], [0.0, float("nan"), 0.0]])
+def test_a_bad_point_is_refused_by_name(value):
+    with pytest.raises(ValueError, match=r"point_m must be 3 finite numbers \[m\]"):
+        ConditionerConfig(point_m=value)

@@ -8,7 +8,9 @@ The ROS node ``ship_motion`` maps its parameters 1:1 onto these field names.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import Any
 
 from shipvib_common.constants import STANDARD_GRAVITY_M_S2
 from shipvib_common.errors import ConfigError
@@ -16,6 +18,23 @@ from shipvib_common.schema import Config, param
 
 #: Most waterplane cells (hull points): the wave evaluator holds 8 doubles per component and point.
 MAX_HULL_POINTS = 10_000
+
+#: Largest coordinate [m] of the point on board (``point_m``), well beyond any hull.
+MAX_POINT_M = 1000.0
+
+
+def point_param() -> Any:
+    """The ``point_m`` field, declared once for every configuration that takes it (ship and conditioner)."""
+    return param((0.0, 0.0, 0.0), "point on board where the motion is reproduced: x, y, z in the ship body frame "
+                 "(FLU) from the CG [m]", "m", rule=f"3 finite numbers, each in [-{MAX_POINT_M:g}, {MAX_POINT_M:g}] m")
+
+
+def check_point(value: tuple) -> None:
+    """The rule of ``point_m``: exactly 3 finite numbers in [-MAX_POINT_M, MAX_POINT_M] m; ConfigError if not."""
+    if not (len(value) == 3 and all(isinstance(v, float) and math.isfinite(v) and abs(v) <= MAX_POINT_M
+                                    for v in value)):
+        raise ConfigError(f"point_m must be 3 finite numbers [m], each in [-{MAX_POINT_M:g}, {MAX_POINT_M:g}] "
+                          f"(x, y, z in the ship body frame FLU from the CG), got {list(value)!r}")
 
 
 @dataclass(frozen=True)
@@ -50,9 +69,10 @@ class ShipConfig(Config):
                                     low=1.0, high=1.0e5)
     mooring_damping_ratio: float = param(0.5, "surge, sway, yaw damping, fraction of the mooring critical [-]",
                                          low=0.0, high=2.0)
+    point_m: tuple = point_param()
 
     def check(self) -> None:
-        """The rules across fields: a draft within the depth, the CG inside the hull, a bounded grid."""
+        """The rules across fields: a draft within the depth, the CG inside the hull, a bounded grid; point_m."""
         max_mass_kg = self.rho_kg_m3 * self.length_m * self.beam_m * self.height_m
         if self.mass_kg > max_mass_kg:
             raise ConfigError(f"mass_kg must be at most rho_kg_m3 * length_m * beam_m * height_m = {max_mass_kg:g} kg "
@@ -62,3 +82,4 @@ class ShipConfig(Config):
         if self.nx * self.ny > MAX_HULL_POINTS:
             raise ConfigError(f"nx * ny must be at most {MAX_HULL_POINTS} hull points (memory of the wave evaluator), "
                               f"got {self.nx} * {self.ny} = {self.nx * self.ny}")
+        check_point(self.point_m)

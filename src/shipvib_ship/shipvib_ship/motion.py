@@ -27,6 +27,7 @@ RK4 with the wave sample linearly interpolated between the step's start and end
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -42,6 +43,15 @@ from shipvib_ship.wave_forces import WaveLoads
 MAX_SUBSTEP_PER_PERIOD = 1.0 / 20.0
 #: Largest step [s] accepted by ``ShipMotion.step`` (split into substeps internally).
 MAX_DT_S = 1.0
+
+
+class WorldRates(NamedTuple):
+    """Velocities and accelerations of the CG and of the rotation, world ENU, each shape (3,)."""
+
+    velocity_m_s: np.ndarray  # v = R nu1 (seed eq. (3))
+    omega_rad_s: np.ndarray  # omega = R nu2
+    acceleration_m_s2: np.ndarray  # a = R (nu1_dot + nu2 x nu1)
+    alpha_rad_s2: np.ndarray  # alpha = R nu2_dot
 
 
 class ShipMotion:
@@ -132,6 +142,21 @@ class ShipMotion:
     def velocity_m_s(self) -> np.ndarray:
         """CG velocity [m/s] in world ENU, R nu1 (seed eq. (3)), shape (3,)."""
         return rotation_matrix(*self._state[3:6]) @ np.array(self._state[6:9])
+
+    def world_rates(self, wave: ArrayLike) -> WorldRates:
+        """CG velocity and acceleration, angular velocity and acceleration (world) at the current state.
+
+        The derivative of the state itself, not a difference of samples: with R = R(Theta) of seed
+        eq. (4), v = R nu1 (seed eq. (3)) and omega = R nu2 (omega body -> world); nu_dot from the
+        equations of motion (seed eq. (9)) under ``wave`` (4, N), the wave sample of the current
+        time; and, from dR/dt = R S(nu2) (Fossen 2011, ch. 2), a = d(R nu1)/dt = R (nu1_dot + nu2 x nu1),
+        alpha = d(R nu2)/dt = R nu2_dot (S(nu2) nu2 = 0).
+        """
+        rates = self._rates(self._state, self.loads.wave_moments(self._checked_wave(wave, "wave")).tolist())
+        rot = rotation_matrix(*self._state[3:6])
+        nu1, nu2 = np.array(self._state[6:9]), np.array(self._state[9:12])
+        nu1_dot, nu2_dot = np.array(rates[6:9]), np.array(rates[9:12])
+        return WorldRates(rot @ nu1, rot @ nu2, rot @ (nu1_dot + np.cross(nu2, nu1)), rot @ nu2_dot)
 
     @property
     def time_s(self) -> float:

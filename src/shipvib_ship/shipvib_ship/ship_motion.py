@@ -1,14 +1,15 @@
-"""Node ``ship_motion``: /clock + /waves/elevation -> /ship/pose (CG, frame ``world``).
+"""Node ``ship_motion``: /clock + /waves/elevation -> /ship/pose (CG) and /ship/point/* (frame ``world``).
 
-Parameters: the fields of :class:`ShipConfig` (hull, mass, damping, mooring, grid).
-Publishes the hull sample points once, latched, on /ship/hull_points so the wave
-generator samples the sea where this hull integrates it.
+Parameters: the fields of :class:`ShipConfig` (hull, mass, damping, mooring, grid, point on board).
+Per sample, after the CG's pose: the point on board's pose, twist and accel (``point_m``,
+``SampledShip.point_motion``), same stamp. Publishes the hull sample points once, latched, on
+/ship/hull_points so the wave generator samples the sea where this hull integrates it.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import AccelStamped, PoseStamped, TwistStamped
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray
@@ -19,7 +20,7 @@ from shipvib_common.multiarray import labelled_table, table_of
 from shipvib_common.node_main import run_node
 from shipvib_common.pairing import KthPairer
 from shipvib_common.parameters import declare_config
-from shipvib_common.pose import ns_from_stamp, pose_stamped
+from shipvib_common.pose import accel_stamped, ns_from_stamp, pose_stamped, twist_stamped
 from shipvib_common.qos import DATA_QOS, LATCHED_QOS
 from shipvib_ship.config import ShipConfig
 from shipvib_ship.motion import ShipMotion
@@ -27,13 +28,16 @@ from shipvib_ship.sampling import SampledShip
 
 
 class ShipMotionNode(Node):
-    """Wiring: wave samples in, ship CG pose out, one per sample."""
+    """Wiring: wave samples in, ship CG pose and the point on board's pose, twist and accel out, one per sample."""
 
     def __init__(self, **node_kwargs) -> None:
         super().__init__(node_name(__name__), **node_kwargs)
         config = declare_config(self, ShipConfig)
         self.core = SampledShip(ShipMotion(config))
         self.pose_pub = self.create_publisher(PoseStamped, contract.SHIP_POSE, DATA_QOS)
+        self.point_pose_pub = self.create_publisher(PoseStamped, contract.SHIP_POINT_POSE, DATA_QOS)
+        self.point_twist_pub = self.create_publisher(TwistStamped, contract.SHIP_POINT_TWIST, DATA_QOS)
+        self.point_accel_pub = self.create_publisher(AccelStamped, contract.SHIP_POINT_ACCEL, DATA_QOS)
         points_pub = self.create_publisher(Float64MultiArray, contract.HULL_POINTS, LATCHED_QOS)
         x_m, y_m, _ = self.core.motion.sample_points()
         points_pub.publish(labelled_table(np.vstack([x_m, y_m]), contract.HULL_POINT_FIELDS, "point"))
@@ -42,10 +46,15 @@ class ShipMotionNode(Node):
         self.create_subscription(Float64MultiArray, contract.WAVE_ELEVATION, self.pairer.data, DATA_QOS)
 
     def on_sample(self, clock: Clock, elevation: Float64MultiArray) -> None:
-        """Integrate the ship to this sample's time and publish its pose."""
+        """Integrate the ship to this sample's time; publish its pose, then the point's pose, twist and accel."""
         t_ns = ns_from_stamp(clock.clock)
         position, rpy = self.core.sample(t_ns, table_of(elevation, contract.WAVE_FIELDS))
-        self.pose_pub.publish(pose_stamped(t_ns, contract.WORLD_FRAME, position, rpy))
+        point = self.core.point_motion()
+        frame = contract.WORLD_FRAME
+        self.pose_pub.publish(pose_stamped(t_ns, frame, position, rpy))
+        self.point_pose_pub.publish(pose_stamped(t_ns, frame, point.position_m, rpy))
+        self.point_twist_pub.publish(twist_stamped(t_ns, frame, point.velocity_m_s, point.omega_rad_s))
+        self.point_accel_pub.publish(accel_stamped(t_ns, frame, point.acceleration_m_s2, point.alpha_rad_s2))
 
 
 def main(args: list[str] | None = None) -> int:

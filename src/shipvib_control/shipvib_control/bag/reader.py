@@ -14,7 +14,7 @@ from rosbags.rosbag2 import Reader
 
 from shipvib_common import contract
 from shipvib_common.multiarray import table_of, vector_of
-from shipvib_common.pose import ns_from_stamp
+from shipvib_common.pose import accel_of, ns_from_stamp, twist_of
 from shipvib_common.rotation import euler_from_quaternion
 from shipvib_control.bag.record import RunRecord
 from shipvib_control.bag.sink import TYPESTORE
@@ -27,6 +27,27 @@ def _pose_arrays(msgs: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         [[m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z, m.pose.orientation.w] for m in msgs]
     ).reshape(-1, 4)
     return stamps, pos, euler_from_quaternion(quat) if len(msgs) else np.zeros((0, 3))
+
+
+#: The linear and angular vectors of /ship/point/twist and /ship/point/accel: parser, RunRecord fields.
+_POINT_VECTORS = {
+    contract.SHIP_POINT_TWIST: (twist_of, "point_velocity_m_s", "point_omega_rad_s"),
+    contract.SHIP_POINT_ACCEL: (accel_of, "point_acceleration_m_s2", "point_alpha_rad_s2"),
+}
+
+
+def _point_arrays(msgs: dict[str, list]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Stamps [ns] and values (N, 3) of each point signal whose /ship/point/* topic is in the bag, by field."""
+    out = {}
+    if contract.SHIP_POINT_POSE in msgs:
+        stamps, position, _ = _pose_arrays(msgs[contract.SHIP_POINT_POSE])  # orientation: the ship's
+        out["point_position_m"] = stamps, position
+    for topic, (parse, linear_name, angular_name) in _POINT_VECTORS.items():
+        if topic in msgs:
+            stamps = np.array([ns_from_stamp(m.header.stamp) for m in msgs[topic]], dtype=np.int64)
+            vectors = np.array([parse(m) for m in msgs[topic]]).reshape(-1, 2, 3)
+            out[linear_name], out[angular_name] = (stamps, vectors[:, 0]), (stamps, vectors[:, 1])
+    return out
 
 
 def messages(bag: Path) -> dict[str, list]:
@@ -47,10 +68,17 @@ def custom_data(bag: Path) -> dict[str, str]:
 def read_run(bag: Path | str) -> RunRecord:
     """The per-sample signals of a recorded run.
 
-    Raises ValueError if a per-sample topic is missing or the samples do not line up.
+    The point on board's signals (/ship/point/*) are optional: a point signal whose topic the bag
+    does not hold (a bag recorded before these topics existed, a replay of a CG motion) is an
+    empty array of shape (0, 3). So is /waves/elevation (a replay has no sea): then ``waves`` has
+    no points, shape (N, 4, 0).
+
+    Raises ValueError if a per-sample topic other than /ship/point/* is missing or the samples do
+    not line up.
     """
     msgs = messages(Path(bag))
-    missing = [t for t in contract.PER_SAMPLE_TOPICS if t not in msgs]
+    optional = (*contract.SHIP_POINT_TOPICS, contract.WAVE_ELEVATION)  # a replay has neither
+    missing = [t for t in contract.PER_SAMPLE_TOPICS if t not in msgs and t not in optional]
     if missing:
         raise ValueError(f"bag {bag} has no messages on {missing}")
     t_ship, ship_pos, ship_rpy = _pose_arrays(msgs[contract.SHIP_POSE])
@@ -59,11 +87,16 @@ def read_run(bag: Path | str) -> RunRecord:
     n = min(len(t_ship), len(t_ref), len(t_plat))
     if not (np.array_equal(t_ship[:n], t_ref[:n]) and np.array_equal(t_ref[:n], t_plat[:n])):
         raise ValueError(f"bag {bag}: pose stamps of ship, reference and platform do not line up")
+    point = _point_arrays(msgs)
+    n = min([n, *(len(stamps) for stamps, _ in point.values())])
+    if not all(np.array_equal(stamps[:n], t_ship[:n]) for stamps, _ in point.values()):
+        raise ValueError(f"bag {bag}: stamps of /ship/point/* and /ship/pose do not line up")
     params = msgs.get(contract.RUN_PARAMETERS, [])
     sea = custom_data(Path(bag)).get("shipvib.sea", "")
     return RunRecord(
         t_ns=t_ship[:n],
-        waves=np.array([table_of(m, contract.WAVE_FIELDS) for m in msgs[contract.WAVE_ELEVATION][:n]]),
+        waves=np.array([table_of(m, contract.WAVE_FIELDS) for m in msgs[contract.WAVE_ELEVATION][:n]])
+        if contract.WAVE_ELEVATION in msgs else np.zeros((n, len(contract.WAVE_FIELDS), 0)),
         ship_position_m=ship_pos[:n],
         ship_rpy_rad=ship_rpy[:n],
         reference_position_m=ref_pos[:n],
@@ -72,6 +105,7 @@ def read_run(bag: Path | str) -> RunRecord:
         platform_position_m=plat_pos[:n],
         platform_rpy_rad=plat_rpy[:n],
         leg_state=np.array([table_of(m, contract.LEG_STATE_FIELDS) for m in msgs[contract.LEG_STATE][:n]]),
+        **{name: values[:n] for name, (_, values) in point.items()},
         parameters=params[0].data if params else "",
         sea=sea,
     )

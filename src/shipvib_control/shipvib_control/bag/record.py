@@ -7,6 +7,11 @@ import dataclasses
 import numpy as np
 
 
+def _no_samples() -> np.ndarray:
+    """A point signal of a bag without its topic: no samples, shape (0, 3)."""
+    return np.zeros((0, 3))
+
+
 @dataclasses.dataclass
 class RunRecord:
     """The per-sample signals of a run (N samples; angles roll, pitch, yaw in rad).
@@ -27,6 +32,17 @@ class RunRecord:
         /platform/pose (simulated actual pose, frame platform_base).
     leg_state : (N, 3, 6)
         /platform/leg_state rows (length [m], velocity [m/s], force [N]) per leg.
+    point_position_m : (N, 3) m
+        (``"point_" +`` each field of ``shipvib_ship.sampling.PointMotion``)
+        /ship/point/pose position: the point on board (``point_m``), frame world; its orientation
+        is the ship's (``ship_rpy_rad``).
+    point_velocity_m_s, point_omega_rad_s : (N, 3) m/s, rad/s
+        /ship/point/twist: the point's linear velocity and the ship's angular velocity, frame world.
+    point_acceleration_m_s2, point_alpha_rad_s2 : (N, 3) m/s^2, rad/s^2
+        /ship/point/accel: the point's linear acceleration (centripetal and Euler terms included) and
+        the ship's angular acceleration, frame world.
+        Each point signal has shape (0, 3) when its topic is not in the bag (a bag recorded before these
+        topics existed, a replay of a CG motion).
     parameters : str
         Every node's parameters as the run resolved them (a parameter file) as stored in the bag; "" offline.
     sea : str
@@ -43,6 +59,11 @@ class RunRecord:
     platform_position_m: np.ndarray
     platform_rpy_rad: np.ndarray
     leg_state: np.ndarray
+    point_position_m: np.ndarray = dataclasses.field(default_factory=_no_samples)
+    point_velocity_m_s: np.ndarray = dataclasses.field(default_factory=_no_samples)
+    point_omega_rad_s: np.ndarray = dataclasses.field(default_factory=_no_samples)
+    point_acceleration_m_s2: np.ndarray = dataclasses.field(default_factory=_no_samples)
+    point_alpha_rad_s2: np.ndarray = dataclasses.field(default_factory=_no_samples)
     parameters: str = ""
     sea: str = ""
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import AccelStamped, PoseStamped, TwistStamped
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message, serialize_message
 from rclpy.task import Future
@@ -42,6 +42,8 @@ MESSAGE_CLASSES = {
     "rosgraph_msgs/msg/Clock": Clock,
     "std_msgs/msg/Float64MultiArray": Float64MultiArray,
     "geometry_msgs/msg/PoseStamped": PoseStamped,
+    "geometry_msgs/msg/TwistStamped": TwistStamped,
+    "geometry_msgs/msg/AccelStamped": AccelStamped,
     "std_msgs/msg/UInt64": UInt64,
     "std_msgs/msg/String": String,
 }

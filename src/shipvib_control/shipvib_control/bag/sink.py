@@ -21,7 +21,8 @@ from shipvib_common.contract import STAMP_SIBLING, TOPIC_TYPES
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 _STAMP = struct.Struct("<iI")
-STAMPED_TYPES = ("geometry_msgs/msg/PoseStamped", "rosgraph_msgs/msg/Clock")
+STAMPED_TYPES = ("geometry_msgs/msg/PoseStamped", "geometry_msgs/msg/TwistStamped", "geometry_msgs/msg/AccelStamped",
+                 "rosgraph_msgs/msg/Clock")
 
 
 def stamp_ns_of_cdr(data: bytes | memoryview) -> int:

@@ -28,7 +28,7 @@ from shipvib_platform.pid import PidGains
 from shipvib_platform.sampling import PlantSettings, build_plant
 from shipvib_ship.config import ShipConfig
 from shipvib_ship.motion import ShipMotion
-from shipvib_ship.sampling import SampledShip
+from shipvib_ship.sampling import PointMotion, SampledShip
 from shipvib_waves.config import SeaConfig
 from shipvib_waves.synthesis import build_wave_field
 from shipvib_waves.timing import RunConfig
@@ -80,6 +80,7 @@ def run_offline(config: GraphConfig) -> RunRecord:
         platform_position_m=np.empty((n, 3)),
         platform_rpy_rad=np.empty((n, 3)),
         leg_state=np.empty((n, 3, 6)),
+        **{f"point_{name}": np.empty((n, 3)) for name in PointMotion._fields},
         sea=config.sea.describe(),
     )
     for k in range(n):
@@ -87,6 +88,8 @@ def run_offline(config: GraphConfig) -> RunRecord:
         rec.waves[k] = waves.evaluate(t_ns * 1e-9)
         position, rpy = ship.sample(t_ns, rec.waves[k])
         rec.ship_position_m[k], rec.ship_rpy_rad[k] = position, wire_rpy(rpy)
+        for name, value in zip(PointMotion._fields, ship.point_motion(), strict=True):  # /ship/point/*: float64
+            getattr(rec, f"point_{name}")[k] = value  # fields, exact on the wire (orientation: the ship's)
         ref_position, ref_rpy, legs = conditioner.step(position, rec.ship_rpy_rad[k])
         rec.reference_position_m[k], rec.reference_rpy_rad[k] = ref_position, wire_rpy(ref_rpy)
         rec.setpoints_m[k] = legs

@@ -1,0 +1,92 @@
+"""The recorder records /ship/point/* at their own stamps and the reader reads them back; older bags still read.
+
+The recorder is built without spinning and fed serialized messages by hand, as its raw subscriptions would.
+"""
+
+import numpy as np
+import pytest
+from rclpy.parameter import Parameter
+from rclpy.serialization import serialize_message
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import UInt64
+
+from shipvib_common import contract
+from shipvib_common.multiarray import labelled_table, labelled_vector
+from shipvib_common.pose import accel_stamped, pose_stamped, stamp_from_ns, twist_stamped
+from shipvib_control.bag.reader import read_run
+from shipvib_control.bag.recorder import Recorder
+from shipvib_control.bag.sink import BagSink, bag_qos
+
+N = 3
+PERIOD_NS = 10_000_000
+QOS = bag_qos(100, reliable=True, transient_local=True)  # the data profile
+
+
+def sample_messages(k: int, with_point: bool = True) -> dict:
+    """One sample's messages on every per-sample topic (the point's: sample-dependent values)."""
+    t_ns = k * PERIOD_NS
+    ship = np.array([0.1 * k, 0.0, 1.3])
+    msgs = {
+        contract.CLOCK: Clock(clock=stamp_from_ns(t_ns)),
+        contract.WAVE_ELEVATION: labelled_table(np.full((4, 2), float(k)), contract.WAVE_FIELDS, "point"),
+        contract.SHIP_POSE: pose_stamped(t_ns, contract.WORLD_FRAME, ship, np.array([0.01 * k, 0.0, 0.0])),
+        contract.PLATFORM_REFERENCE: pose_stamped(t_ns, contract.PLATFORM_BASE_FRAME, np.zeros(3), np.zeros(3)),
+        contract.LEG_SETPOINTS: labelled_vector(np.ones(6), "leg"),
+        contract.PLATFORM_POSE: pose_stamped(t_ns, contract.PLATFORM_BASE_FRAME, np.zeros(3), np.zeros(3)),
+        contract.LEG_STATE: labelled_table(np.zeros((3, 6)), contract.LEG_STATE_FIELDS, "leg"),
+    }
+    if with_point:
+        msgs[contract.SHIP_POINT_POSE] = pose_stamped(t_ns, contract.WORLD_FRAME, ship + [5.0, 0.0, 2.0],
+                                                      np.array([0.01 * k, 0.0, 0.0]))
+        msgs[contract.SHIP_POINT_TWIST] = twist_stamped(t_ns, contract.WORLD_FRAME, [k, 2.0 * k, 1 / 3], [0.0, k, 0.5])
+        msgs[contract.SHIP_POINT_ACCEL] = accel_stamped(t_ns, contract.WORLD_FRAME, [-k, 0.25, 0.0], [k / 7, 0.0, 1.0])
+    return msgs
+
+
+def test_the_point_topics_are_recorded_and_read_back(context, tmp_path):
+    bag = tmp_path / "bag"
+    recorder = Recorder(context=context, parameter_overrides=[Parameter("bag_path", value=str(bag))])
+    try:
+        for k in range(N):
+            for topic, msg in sample_messages(k).items():
+                recorder._on_message(topic, serialize_message(msg))
+        assert recorder.held() == N  # every per-sample topic, the point's included
+        recorder._on_message(contract.RUN_COMPLETE, serialize_message(UInt64(data=N)))
+        assert recorder.done.done() and recorder.exit_code == 0
+    finally:
+        recorder.destroy_node()
+    record = read_run(bag)
+    k = np.arange(N)[:, None]
+    np.testing.assert_array_equal(record.point_position_m, record.ship_position_m + [5.0, 0.0, 2.0])
+    np.testing.assert_array_equal(record.point_velocity_m_s, np.hstack([k, 2.0 * k, np.full((N, 1), 1 / 3)]))
+    np.testing.assert_array_equal(record.point_omega_rad_s, np.hstack([0.0 * k, k, np.full((N, 1), 0.5)]))
+    np.testing.assert_array_equal(record.point_acceleration_m_s2, np.hstack([-k, np.full((N, 1), 0.25), 0.0 * k]))
+    np.testing.assert_array_equal(record.point_alpha_rad_s2, np.hstack([k / 7, 0.0 * k, np.ones((N, 1))]))
+
+
+def test_a_bag_without_the_point_topics_reads_with_empty_point_signals(tmp_path):
+    # a bag recorded before /ship/point/* existed (or a replay of a CG motion): the seven contract topics only
+    seven = [t for t in contract.PER_SAMPLE_TOPICS if t not in contract.SHIP_POINT_TOPICS]
+    sink = BagSink(tmp_path / "bag", dict.fromkeys(seven, QOS))
+    for k in range(N):
+        for topic, msg in sample_messages(k, with_point=False).items():
+            sink.write(topic, serialize_message(msg))
+    sink.close()
+    record = read_run(tmp_path / "bag")
+    assert len(record) == N
+    for name in ("point_position_m", "point_velocity_m_s", "point_omega_rad_s", "point_acceleration_m_s2",
+                 "point_alpha_rad_s2"):
+        assert getattr(record, name).shape == (0, 3), name
+
+
+def test_point_stamps_that_do_not_line_up_with_the_poses_are_refused(tmp_path):
+    sink = BagSink(tmp_path / "bag", dict.fromkeys(contract.PER_SAMPLE_TOPICS, QOS))
+    for k in range(N):
+        msgs = sample_messages(k)
+        msgs[contract.SHIP_POINT_TWIST] = twist_stamped(k * PERIOD_NS + 1, contract.WORLD_FRAME, np.zeros(3),
+                                                        np.zeros(3))
+        for topic, msg in msgs.items():
+            sink.write(topic, serialize_message(msg))
+    sink.close()
+    with pytest.raises(ValueError, match=r"stamps of /ship/point/\* and /ship/pose do not line up"):
+        read_run(tmp_path / "bag")
