@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 
 # The variables `make run` takes (README "Recipes"; each maps to a launcher option, `shipvib-run --help`).
 # A variable on the command line that is not listed here is refused, with the closest name.
-RUN_VARS := CASE LEVEL HS TP HEADING SPECTRUM SPREADING DURATION SEED MODE PARAMS
+RUN_VARS := CASE LEVEL HS TP HEADING SPECTRUM SPREADING DURATION SEED MODE PARAMS POINT MOTION CONVENTION ANGLES BAG
 MAKE_VARS := $(RUN_VARS) PYTHON
 given := $(foreach v,$(.VARIABLES),$(if $(filter command line,$(origin $(v))),$(v)))
 unknown := $(filter-out $(MAKE_VARS),$(given))
@@ -21,9 +21,14 @@ CASE     ?= 1
 RUN_ARGS  = --case $(CASE) $(if $(LEVEL),--level $(LEVEL)) $(if $(HS),--hs $(HS)) $(if $(TP),--tp $(TP)) \
             $(if $(HEADING),--heading $(HEADING)) $(if $(SPECTRUM),--spectrum $(SPECTRUM)) \
             $(if $(SPREADING),--spreading $(SPREADING)) $(if $(DURATION),--duration $(DURATION)) \
-            $(if $(SEED),--seed $(SEED)) $(if $(MODE),--mode $(MODE)) $(foreach f,$(PARAMS),--params $(f))
+            $(if $(SEED),--seed $(SEED)) $(if $(MODE),--mode $(MODE)) $(foreach f,$(PARAMS),--params $(f)) \
+            $(if $(MOTION),--motion $(MOTION)) $(if $(CONVENTION),--convention $(CONVENTION)) \
+            $(if $(ANGLES),--angles $(ANGLES)) $(if $(POINT),--point "$(POINT)")
+# `make replay BAG=<dir>`: the bag's /ship/pose re-drives the platform (PARAMS, DURATION apply)
+REPLAY_ARGS = --replay $(BAG) $(if $(DURATION),--duration $(DURATION)) $(foreach f,$(PARAMS),--params $(f)) \
+              $(if $(POINT),--point "$(POINT)")
 
-.PHONY: run test build bench docs venv clean
+.PHONY: run replay test build bench docs venv clean
 
 venv: $(STAMP)
 
@@ -44,16 +49,20 @@ build: $(STAMP)
 run: build
 	./ros2_ws/run_graph.sh $(RUN_ARGS) --report
 
+replay: build
+	@test -n "$(BAG)" || { echo "make replay needs BAG=<bag directory>"; exit 2; }
+	./ros2_ws/run_graph.sh $(REPLAY_ARGS) --report
+
 test: build
 	$(PY) -m ruff check .
 	$(PY) -m pytest
 
-bench: $(STAMP)
+bench: build
 	$(PY) bench/run_all.py
 
 # Regenerate the parameter reference from the schema (a test fails when it is out of date).
 docs: $(STAMP)
-	$(PY) -m shipvib_control.graph.parameter_docs > docs/parameters.md
+	$(PY) -m shipvib_control.graph.parameter_docs > docs/parameters.md.new && mv docs/parameters.md.new docs/parameters.md
 
 clean:
 	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log

@@ -13,12 +13,11 @@ import tempfile
 import time
 from pathlib import Path
 
-from shipvib_control.graph.domain import free_domain
+from shipvib_control.graph.launcher import domain_environment
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "support"))
-os.environ.setdefault("ROS_DOMAIN_ID", str(free_domain(1, 100, os.getpid())))  # the launcher's choice
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+os.environ.update(domain_environment(dict(os.environ)))  # the launcher's choice of domain and discovery
 
 from harness import PARAMS, write_overrides  # noqa: E402
 

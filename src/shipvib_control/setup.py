@@ -24,6 +24,7 @@ setup(
             'shipvib-offline = shipvib_control.graph.offline:main',
             'shipvib-run = shipvib_control.graph.launcher:main',
             'shipvib-motion = shipvib_control.motion.cli:main',
+            'shipvib-play = shipvib_control.bag.player:main',
         ],
     },
 )

@@ -11,11 +11,11 @@ import sys
 import pytest
 from harness import ROOT
 
-from shipvib_common.manifest import GRAPH
+from shipvib_common.manifest import ALL_NODES
 
 PACKAGES = ("shipvib_common", "shipvib_waves", "shipvib_ship", "shipvib_platform", "shipvib_control")
 ADAPTERS = {
-    *(node.node_class.partition(":")[0] for node in GRAPH),
+    *(node.node_class.partition(":")[0] for node in ALL_NODES),
     "shipvib_common.node_main",  # the nodes' main(): rclpy init, executor, shutdown
     "shipvib_common.parameters",  # ROS parameter declaration and descriptors
     "shipvib_common.qos",  # rclpy QoS profiles

@@ -27,4 +27,5 @@ def test_every_run_variable_maps_to_a_launcher_option_and_back():
     text = (ROOT / "Makefile").read_text()
     flags = {o.make_variable: o.flag for o in OPTIONS if o.make_variable} | LAUNCHER_MAKE_VARIABLES
     for variable, flag in flags.items():
-        assert f"{flag} $({variable})" in text or f"{flag} $(f)" in text, (variable, flag)
+        forms = (f"{flag} $({variable})", f'{flag} "$({variable})"', f"{flag} $(f)")
+        assert any(form in text for form in forms), (variable, flag)

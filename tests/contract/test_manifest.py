@@ -70,6 +70,7 @@ def test_a_dummy_entry_reaches_the_launcher(tmp_path):
     assert "dummy" in plan.configs
 
 
+@pytest.mark.integration
 def test_a_dummy_entry_reaches_the_in_process_harness(tmp_path):
     params = tmp_path / "dummy.yaml"
     params.write_text("dummy:\n  ros__parameters:\n    dummy_gain: 0.5\n")
@@ -78,5 +79,5 @@ def test_a_dummy_entry_reaches_the_in_process_harness(tmp_path):
 
 
 def test_a_dummy_entry_reaches_the_parameter_reference():
-    text = render(GRAPH_WITH_DUMMY)
+    text = render((*GRAPH_WITH_DUMMY, ))
     assert "## `dummy`" in text and "`dummy_gain`" in text and "a gain of the dummy node" in text

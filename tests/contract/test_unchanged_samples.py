@@ -2,8 +2,9 @@
 
 ``data/samples_before_manifest.json`` holds SHA-256 digests of every per-sample signal of the
 offline runner (which equals the graph bit for bit) for 20 s of seed Cases 1 and 2, computed
-with the implementation before that refactor. A change of the physics that is meant changes
-them: record the new digests with the commit that makes it, and say why.
+with the implementation before that refactor. Signals added since (the point on board) are not
+pinned here. A change of the physics that is meant changes them: record the new digests with the
+commit that makes it, and say why.
 """
 
 import dataclasses
@@ -24,6 +25,7 @@ DIGESTS = json.loads((Path(__file__).parent / "data" / "samples_before_manifest.
 def test_every_sample_is_bit_for_bit_what_it_was(case):
     cfg = GraphConfig.from_param_files([PARAMS / "graph.yaml", PARAMS / f"case{case}.yaml"])
     record = run_offline(dataclasses.replace(cfg, run=dataclasses.replace(cfg.run, duration_s=20.0)))
-    digests = {name: hashlib.sha256(np.ascontiguousarray(values).tobytes()).hexdigest()
-               for name, values in record.signals().items()}
-    assert digests == DIGESTS[f"case{case}"]
+    signals = record.signals()
+    pinned = DIGESTS[f"case{case}"]
+    digests = {name: hashlib.sha256(np.ascontiguousarray(signals[name]).tobytes()).hexdigest() for name in pinned}
+    assert digests == pinned

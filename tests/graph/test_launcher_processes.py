@@ -71,14 +71,18 @@ def test_run_script_records_a_bag_and_reports(built, tmp_path):
 
 def test_the_default_bag_is_named_for_the_sea_that_ran(built, tmp_path):
     # --print-commands: the plan (run id, bag, per-node commands) without starting anything
-    result = run_script(["--level", "4", "--heading", "135", "--print-commands"], tmp_path)
+    env = script_env(8)
+    result = run_script(["--level", "4", "--heading", "135", "--print-commands"], tmp_path, env)
     assert result.returncode == 0, result.stderr
     (run_line,) = [line for line in result.stdout.splitlines() if line.startswith("run ")]
     assert run_line.endswith("-bretschneider-hs1.88-tp8.8-h135-seed1"), run_line  # Bales 1983 level 4
     commands = [shlex.split(line) for line in result.stdout.splitlines() if line.startswith("  ")]
-    assert [c[0].rsplit("/", 1)[-1] for c in commands] == [node.executable for node in GRAPH]
-    assert all(c[1:3] == ["--ros-args", "--params-file"] for c in commands)
-    assert node_processes(os.environ["ROS_DOMAIN_ID"]) == {}
+    # `ros2 run PKG EXE` with a ROS 2 install on PATH, the install executable without one
+    executables = [c[3] if c[0] == "ros2" else c[0].rsplit("/", 1)[-1] for c in commands]
+    assert executables == [node.executable for node in GRAPH]
+    assert all(c[c.index("--ros-args") + 1] == "--params-file" for c in commands)
+    assert f"domain {env['ROS_DOMAIN_ID']} " in result.stdout
+    assert node_processes(env["ROS_DOMAIN_ID"]) == {}  # nothing was started
 
 
 def test_realtime_run_across_processes_is_paced_and_lossless(built, tmp_path):
@@ -210,3 +214,44 @@ def test_an_extra_parameter_file_with_a_typo_is_refused_naming_it(built, tmp_pat
     assert result.returncode == 2
     assert f"{typo}: hexapod_plant: unknown parameter 'gravty'; did you mean 'gravity_m_s2'?" in result.stderr
     assert not (tmp_path / "bag").exists()
+
+
+def test_make_replay_re_drives_the_platform_from_a_run_bit_for_bit(built, tmp_path):
+    # the run: one process per node; the replay: recorder, plant, conditioner and the player, each its own
+    source = tmp_path / "source"
+    result = run_script(["--case", "2", "--duration", "2", "--seed", "4", "--bag", str(source)], tmp_path,
+                        script_env(9))
+    assert result.returncode == 0, result.stderr[-3000:]
+    replayed = tmp_path / "replayed"
+    result = run_script(["--replay", str(source), "--bag", str(replayed), "--report"], tmp_path, script_env(10))
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    assert f"bag: {replayed}" in result.stdout and "position error" in result.stdout
+    assert "sea: replay of source: bretschneider, Hs 5 m, Tp 22.5 s, heading 90 deg" in result.stdout
+    topics = (contract.PLATFORM_REFERENCE, contract.LEG_SETPOINTS, contract.PLATFORM_POSE, contract.LEG_STATE,
+              contract.SHIP_POSE, contract.CLOCK)
+
+    def raw(bag):
+        with Reader(bag) as reader:
+            conns = [c for c in reader.connections if c.topic in topics]
+            out = {t: [] for t in topics}
+            for conn, t_ns, data in reader.messages(conns):
+                out[conn.topic].append((t_ns, bytes(data)))
+            return out
+
+    expected, got = raw(source), raw(replayed)
+    for topic in topics:
+        assert len(expected[topic]) == 201 and got[topic] == expected[topic], topic
+
+
+def test_make_run_motion_imports_a_measured_record_and_drives_the_platform(built, tmp_path):
+    record = ROOT / "examples" / "mru_record.csv"
+    bag = tmp_path / "bag"
+    result = run_script(["--motion", str(record), "--convention", "ned-frd", "--angles", "deg", "--bag", str(bag)],
+                        tmp_path, script_env(11))
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    assert "sea: replay of mru_record-" in result.stdout and "measured motion record mru_record.csv" in result.stdout
+    imported = next((tmp_path / "log" / "imports").iterdir())
+    with Reader(imported) as source, Reader(bag) as replayed:
+        n = {c.topic: c.msgcount for c in source.connections}[contract.SHIP_POSE]
+        counts = {c.topic: c.msgcount for c in replayed.connections}
+    assert n > 1 and all(counts[t] == n for t in (contract.SHIP_POSE, contract.PLATFORM_POSE, contract.LEG_STATE))

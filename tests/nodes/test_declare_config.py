@@ -68,3 +68,26 @@ def test_parameters_are_read_only_with_the_range_rcl_can_check(context):
     count = node.describe_parameter("count").integer_range[0]
     assert (count.from_value, count.to_value) == (1, 50)
     node.destroy_node()
+
+
+RCL_SCALARS = ["1_000", "1:30", "0x10", "0o10", "010", "08", "1e3", ".5", "1_0.5", ".inf", "-.inf", "yes", "on",
+               "True", "y", "N", "off", "+5", "1.", "TRUE", "2.5e6", "'quoted'", "text"]
+
+
+def test_parameter_files_are_typed_as_rcl_types_them(tmp_path):
+    # the checker reads the files the nodes get: a value must have the same type and value in both
+    from shipvib_common.param_files import node_values
+
+    path = tmp_path / "scalars.yaml"
+    path.write_text("probe:\n  ros__parameters:\n" + "".join(f"    p{i}: {v}\n" for i, v in enumerate(RCL_SCALARS)))
+    ours = node_values([path], "probe")
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, args=["--ros-args", "--params-file", str(path)])
+    try:
+        node = Node("probe", context=ctx, automatically_declare_parameters_from_overrides=True)
+        for i, text in enumerate(RCL_SCALARS):
+            theirs = node.get_parameter(f"p{i}").value
+            assert type(ours[f"p{i}"]) is type(theirs) and ours[f"p{i}"] == theirs, (text, ours[f"p{i}"], theirs)
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=ctx)

@@ -65,6 +65,6 @@ def test_recorder_refuses_a_missing_parameter_file_by_name_before_creating_the_b
     bag = tmp_path / "bag"
     missing = str(tmp_path / "missing.yaml")
     overrides = [Parameter("bag_path", value=str(bag)), Parameter("params_files", value=[missing])]
-    with pytest.raises(ConfigError, match=f"params_files: cannot read {missing}"):
+    with pytest.raises(ConfigError, match=f"params_files: {missing}: cannot read the parameter file"):
         Recorder(context=context, parameter_overrides=overrides)
     assert not bag.exists()

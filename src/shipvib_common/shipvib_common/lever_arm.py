@@ -11,16 +11,24 @@ kinematics text):
     a_P = a + alpha x rho + omega x (omega x rho)      (Euler and centripetal terms)
 
 Its orientation is the body's. Every function takes arrays with leading dimensions (samples).
+The point itself is a parameter, ``point_m``, declared here once for every configuration that
+takes it (the ship's and the conditioner's: one launcher option sets both).
 """
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
+from shipvib_common.errors import ConfigError
+from shipvib_common.schema import param
+
 
 def lever(rotation: ArrayLike, point_body_m: ArrayLike) -> np.ndarray:
-    """rho = R r [m]: the point relative to the reference point, in the world frame, shape (..., 3)."""
+    """The lever rho = R r [m]: the point relative to the reference point, in the world frame, shape (..., 3)."""
     return np.einsum("...ij,j->...i", np.asarray(rotation, dtype=float), np.asarray(point_body_m, dtype=float))
 
 
@@ -42,3 +50,21 @@ def point_acceleration(acceleration_m_s2: ArrayLike, omega_rad_s: ArrayLike, alp
     omega = np.asarray(omega_rad_s, dtype=float)
     return (np.asarray(acceleration_m_s2, dtype=float) + np.cross(alpha_rad_s2, rho)
             + np.cross(omega, np.cross(omega, rho)))
+
+
+#: Largest coordinate [m] of the point on board (``point_m``), well beyond any hull.
+MAX_POINT_M = 1000.0
+
+
+def point_param() -> Any:
+    """The ``point_m`` field, declared once for every configuration that takes it (ship and conditioner)."""
+    return param((0.0, 0.0, 0.0), "point on board where the motion is reproduced: x, y, z in the ship body frame "
+                 "(FLU) from the CG [m]", "m", rule=f"3 finite numbers, each in [-{MAX_POINT_M:g}, {MAX_POINT_M:g}] m")
+
+
+def check_point(value: tuple) -> None:
+    """The rule of ``point_m``: exactly 3 finite numbers in [-MAX_POINT_M, MAX_POINT_M] m; ConfigError if not."""
+    if not (len(value) == 3 and all(isinstance(v, float) and math.isfinite(v) and abs(v) <= MAX_POINT_M
+                                    for v in value)):
+        raise ConfigError(f"point_m must be 3 finite numbers [m], each in [-{MAX_POINT_M:g}, {MAX_POINT_M:g}] "
+                          f"(x, y, z in the ship body frame FLU from the CG), got {list(value)!r}")

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import sys
 from typing import Any
 
 from shipvib_common import contract
@@ -68,11 +69,21 @@ class NodeSpec:
 
 
 def node_name(module: str, graph: tuple[NodeSpec, ...] | None = None) -> str:
-    """The ROS name of the node whose class lives in ``module`` (a node module passes ``__name__``)."""
-    for spec in GRAPH if graph is None else graph:
+    """The ROS name of the node whose class lives in ``module`` (a node module passes ``__name__``).
+
+    A module run as a script (``python -m``) is ``__main__``: its real name is in its spec.
+    """
+    if module == "__main__":
+        module = getattr(sys.modules["__main__"].__spec__, "name", module)
+    for spec in ALL_NODES if graph is None else graph:
         if spec.node_class.partition(":")[0] == module:
             return spec.name
     raise LookupError(f"no node of the graph manifest has its class in {module}")
+
+
+def recorded_topics(graph: tuple[NodeSpec, ...]) -> tuple[str, ...]:
+    """The contract topics the nodes of ``graph`` publish: what its recorder records."""
+    return tuple(dict.fromkeys(t for node in graph for t in node.outputs if t in contract.TOPIC_TYPES))
 
 
 #: The nodes of a run, in start order: downstream first, so each node's subscribers exist when
@@ -111,3 +122,20 @@ GRAPH: tuple[NodeSpec, ...] = (
         outputs=(contract.CLOCK, contract.WAVE_ELEVATION, contract.RUN_COMPLETE),
     ),
 )
+
+#: The bag player: plays a recorded /ship/pose (and /clock) in place of the wave generator and the ship.
+PLAYER = NodeSpec(
+    "player", "shipvib_control", "shipvib-play", "shipvib_control.bag.player:Player",
+    ("shipvib_control.bag.player:PlayerConfig",),
+    inputs=(contract.PLATFORM_POSE, contract.RECORDER_READY, contract.RECORDED),
+    outputs=(contract.CLOCK, contract.SHIP_POSE, contract.RUN_COMPLETE),
+)
+
+#: A replay: the platform's side of the graph driven by the player (the same nodes, the same start order).
+REPLAY_GRAPH: tuple[NodeSpec, ...] = (
+    *(spec for spec in GRAPH if spec.name in ("recorder", "hexapod_plant", "signal_conditioner")),
+    PLAYER,
+)
+
+#: Every node the manifest knows (the run's graph and the player).
+ALL_NODES: tuple[NodeSpec, ...] = (*GRAPH, PLAYER)

@@ -51,7 +51,8 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
     A node that finishes on its own (e.g. the recorder once the run is complete) exposes
     ``done``, an ``rclpy.task.Future``, and may set ``exit_code``. A :class:`ConfigError` (a bad parameter) is
     printed as one line and gives exit code 2; a :class:`DivergedError` (a model left its domain) exit code 1.
-    Any other exception is a bug: it keeps its traceback.
+    Any other exception is a bug: it keeps its traceback. A node stopped by a signal with nothing
+    else to report exits 128 + the signal number (130 for Ctrl-C, 143 for SIGTERM).
     Meant as a process's ``main``: from the start of shutdown the process has
     :data:`SHUTDOWN_GRACE_S` to exit before a watchdog ends it.
     """
@@ -86,4 +87,6 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
             node.destroy_node()
             code = code or getattr(node, "exit_code", 0)
         rclpy.try_shutdown()
+    if not code and stop.requested:
+        code = 128 + stop.signum  # stopped by a signal: 130 for Ctrl-C, as a shell reports it
     return code

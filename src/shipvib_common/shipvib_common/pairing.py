@@ -1,6 +1,6 @@
 """Pair the k-th messages of two topics that describe the same sample.
 
-design.md: "The k-th /platform/reference and the k-th /platform/leg_setpoints of a run
+The contract (docs/topics.md): "The k-th /platform/reference and the k-th /platform/leg_setpoints of a run
 belong to the same sample." The same holds for /clock and /waves/elevation. A
 Float64MultiArray has no header, so its time is that of its stamped partner.
 """

@@ -21,20 +21,54 @@ from shipvib_common.errors import ConfigError
 
 
 class _Loader(yaml.SafeLoader):
-    """YAML 1.1 reads ``2.5e6`` as a string; rcl (YAML 1.2 floats) reads a number. Do as rcl."""
+    """Plain scalars typed as rcl types them (not by YAML 1.1): rcl_yaml_param_parser's bool, strtol and strtod rules.
+
+    rcl reads ``y``/``n``/``yes``/``on``/... as bools, an integer as C's strtol with base 0 (``0x10`` is 16,
+    ``010`` is 8) and anything else strtod parses whole as a double (``1e3``, ``.5``, ``08``); ``1_000``
+    and ``1:30`` stay text (YAML 1.1 would read 1000 and 90). Keys (node and parameter names) are text.
+    """
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        """A mapping whose plain scalar keys stay text, as rcl reads names."""
+        for key, _ in node.value:
+            if isinstance(key, yaml.ScalarNode):
+                key.tag = "tag:yaml.org,2002:str"
+        return super().construct_mapping(node, deep)
 
 
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-    list("-+0123456789"),
-)
+_BOOL, _INT, _FLOAT = "tag:yaml.org,2002:bool", "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+_TRUE = frozenset("y Y yes Yes YES true True TRUE on On ON".split())
+_FALSE = frozenset("n N no No NO false False FALSE off Off OFF".split())
+_Loader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag not in (_BOOL, _INT, _FLOAT)]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+_Loader.add_implicit_resolver(_BOOL, re.compile("^(?:" + "|".join(sorted(_TRUE | _FALSE)) + ")$"), list("yYnNtTfFoO"))
+_Loader.add_implicit_resolver(_INT, re.compile(r"^[-+]?(?:0[xX][0-9a-fA-F]+|0[0-7]*|[1-9][0-9]*)$"),
+                              list("-+0123456789"))
+_FLOAT_TEXT = r"[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)"
+_Loader.add_implicit_resolver(_FLOAT, re.compile(f"^(?:{_FLOAT_TEXT})$"), list("-+0123456789."))
+
+
+def _rcl_int(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> int:
+    text = loader.construct_scalar(node)
+    digits = text.lstrip("+-")
+    base = 16 if digits[:2] in ("0x", "0X") else 8 if len(digits) > 1 and digits[0] == "0" else 10
+    return int(text, base)
+
+
+_Loader.add_constructor(_BOOL, lambda loader, node: loader.construct_scalar(node) in _TRUE)
+_Loader.add_constructor(_INT, _rcl_int)
 
 _SCALARS = (bool, int, float, str)
 
 
 class _Dumper(yaml.SafeDumper):
     """Writes every text value quoted (rcl would read an unquoted ``1e3`` or ``true`` as a number or a bool)."""
+
+    def ignore_aliases(self, data: object) -> bool:
+        """No anchors and aliases: rcl refuses them."""
+        return True
 
     def represent_dict(self, data: Mapping) -> yaml.MappingNode:
         """A block mapping with plain keys (node and parameter names) and quoted text values."""

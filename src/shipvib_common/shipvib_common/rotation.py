@@ -92,7 +92,7 @@ def euler_rate_matrix(roll: float, pitch: float) -> np.ndarray:
     """T(roll, pitch) with ``d[roll, pitch, yaw]/dt = T @ omega_body``, seed eq. (7).
 
     The seed prints the third row as ``[0, cos/cos(theta), cos/cos(theta)]``;
-    the correct row (design.md errata) is ``[0, sin(phi)/cos(theta), cos(phi)/cos(theta)]``.
+    the correct row (an erratum of the seed, docs/models.md) is ``[0, sin(phi)/cos(theta), cos(phi)/cos(theta)]``.
     Singular at pitch = +-pi/2.
     """
     cr, sr = math.cos(roll), math.sin(roll)

@@ -36,7 +36,6 @@ def test_own_section_beats_wildcard_whatever_the_order_and_later_files_win(tmp_p
         ("plant:\n  ros__parameters:\n    a:\n", "parameter 'a' has no value"),
         ("plant:\n  ros__parameters:\n    a: []\n", "parameter 'a': a list must hold one or more values of one"),
         ("plant:\n  ros__parameters:\n    a: [1, x]\n", "parameter 'a': a list must hold one or more values"),
-        ("/**:\n  ros__parameters:\n    1: 2\n", "parameter names must be text, got 1"),
     ],
 )
 def test_a_file_that_is_not_a_parameter_file_is_refused_naming_it(tmp_path, text, message):
@@ -49,3 +48,9 @@ def test_a_file_that_is_not_a_parameter_file_is_refused_naming_it(tmp_path, text
 def test_nested_names_are_dotted_as_rcl_reads_them(tmp_path):
     path = write(tmp_path / "nested.yaml", "plant:\n  ros__parameters:\n    a:\n      b: 1.5\n    c: [1, 2]\n")
     assert node_values([path], "plant") == {"a.b": 1.5, "c": [1, 2]}
+
+
+def test_names_stay_text_whatever_they_look_like(tmp_path):
+    # rcl reads names as text: a parameter 'y' or 'on' is not the bool True, a node '1' not the integer 1
+    path = write(tmp_path / "names.yaml", "'1':\n  ros__parameters:\n    y: on\n    10: n\n")
+    assert node_values([path], "1") == {"y": True, "10": False}

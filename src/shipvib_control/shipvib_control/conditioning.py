@@ -25,14 +25,13 @@ import dataclasses
 import numpy as np
 
 from shipvib_common.errors import ConfigError
-from shipvib_common.lever_arm import point_position
+from shipvib_common.lever_arm import check_point, point_param, point_position
 from shipvib_common.rotation import rotation_matrix
 from shipvib_common.schema import Config, param
 from shipvib_control.filters import HighPass
 from shipvib_control.limits import soft_limit
 from shipvib_platform.geometry import HexapodGeometry
 from shipvib_platform.kinematics import inverse_kinematics
-from shipvib_ship.config import check_point, point_param
 
 CUTOFF_RULE = "at most 0.1 * sample_rate_hz"
 

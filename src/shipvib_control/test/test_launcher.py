@@ -47,11 +47,19 @@ def test_heading_in_degrees_becomes_direction_rad_checked_by_its_schema():
     ("--seed", "1.5", "--seed '1.5': must be a whole number"),
     ("--spectrum", "", "--spectrum '': spectrum must be one of bretschneider"),
     ("--duration", "-5", "--duration '-5': duration_s must be in (0, 86400] s"),
+    ("--point", "40 five 10", "--point '40 five 10': must be numbers apart by spaces"),
 ])
 def test_a_bad_option_value_names_the_option_and_its_parameter(flag, text, message):
     with pytest.raises(ConfigError) as err:
         launcher.option_value(OPTION[flag], text, SPECS[OPTION[flag].parameter])
     assert str(err.value).startswith(message)
+
+
+def test_a_point_on_board_is_three_numbers_for_the_ship_and_the_conditioner():
+    assert launcher.option_value(OPTION["--point"], "40 5 10", SPECS["point_m"]) == (40.0, 5.0, 10.0)
+    assert launcher.option_value(OPTION["--point"], "40,-5,10", SPECS["point_m"]) == (40.0, -5.0, 10.0)
+    sections = launcher.override_sections({"point_m": (40.0, 5.0, 10.0)})
+    assert set(sections) == {"ship_motion", "signal_conditioner"}
 
 
 def test_overrides_go_to_the_section_of_every_node_that_declares_them():

@@ -24,7 +24,7 @@ def test_the_shipped_parameter_files_pass():
         ("hexapod_plant:\n  ros__parameters:\n    duration_s: 5.0\n", "unknown parameter 'duration_s'"),
         ("/**:\n  ros__parameters:\n    dureation_s: 5.0\n", "/**: unknown parameter 'dureation_s'; did you mean"),
         ("wave_generater:\n  ros__parameters:\n    seed: 2\n", "unknown node section 'wave_generater'"),
-        ("/**:\n  ros__parameters:\n    1: 2\n", "parameter names must be text, got 1"),
+        ("/**:\n  ros__parameters:\n    1: 2\n", "/**: unknown parameter '1'"),
     ],
 )
 def test_a_misspelt_name_or_section_is_refused_naming_file_and_name(tmp_path, text, message):

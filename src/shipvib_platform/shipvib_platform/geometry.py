@@ -8,7 +8,7 @@ Frames (seed sec. 2.2, REP 103):
   midpoint of top joints P1 and P6. The pose of the top is the position [m] of this origin in
   ``platform_base`` plus roll, pitch, yaw [rad] (ZYX, ``shipvib_common.rotation``).
 
-Joint numbering (angles from +x, counter-clockwise about +z; design.md "eMotion-1500"):
+Joint numbering (angles from +x, counter-clockwise about +z; docs/models.md, platform):
 
 - base pairs centred on 0, 120, 240 deg, joints half the base pair angle (8.6 deg) either side:
   B1 +4.3, B2 115.7, B3 124.3, B4 235.7, B5 244.3, B6 355.7 deg;
@@ -17,7 +17,7 @@ Joint numbering (angles from +x, counter-clockwise about +z; design.md "eMotion-
 
 Leg i joins B_i and P_i, so the two legs of a base pair go to two different top pairs. The base
 joints lie 0.172 m above the base plane, the top joints 0.152 m below the working plane
-(design.md reading of the seed's h). Seed eq. (10) is garbled on the pairing; this layout
+(our reading of the seed's h, docs/models.md). Seed eq. (10) is garbled on the pairing; this layout
 replaces it.
 
 Stroke: at the lowest working-plane height (1.25 m, seed sec. 3.3) every leg is at its minimum
@@ -242,5 +242,5 @@ class Hexapod:
 
 
 def emotion_1500(payload_kg: float = 0.0) -> Hexapod:
-    """Bosch Rexroth eMotion-1500 as given in seed sec. 3.3 (see design.md), with a payload [kg]."""
+    """Bosch Rexroth eMotion-1500 as given in seed sec. 3.3 (docs/models.md, platform), with a payload [kg]."""
     return Hexapod(HexapodGeometry(), HexapodMass(payload_kg=payload_kg))

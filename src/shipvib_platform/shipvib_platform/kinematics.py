@@ -50,7 +50,7 @@ def leg_vectors_from_rotation(geometry: HexapodGeometry, position_m: ArrayLike,
 
 
 def inverse_kinematics(geometry: HexapodGeometry, position_m: ArrayLike, rpy_rad: ArrayLike) -> np.ndarray:
-    """Leg lengths |l_i| [m] of a pose, seed eq. (16) (eq. (18) is garbled, design.md errata).
+    """Leg lengths |l_i| [m] of a pose, seed eq. (16) (eq. (18) is garbled, an erratum of the seed, docs/models.md).
 
     Parameters
     ----------

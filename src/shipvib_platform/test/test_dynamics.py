@@ -34,7 +34,7 @@ def _random_state(rng):
 def test_top_body_mass_model():
     # Mass: 1755 kg structure + half of six 140 kg legs (seed sec. 3.3; HexapodMass docstring).
     assert BODY.mass_kg == pytest.approx(1755.0 + 420.0)
-    # CoM: the leg tops sit 0.152 m below the working plane (design.md), the disc in it.
+    # CoM: the leg tops sit 0.152 m below the working plane (docs/models.md), the disc in it.
     np.testing.assert_allclose(BODY.com_m, [0, 0, -0.152 * 420.0 / 2175.0], atol=1e-15)
     # Izz: disc m r^2 / 2 plus six point masses on the 0.931 m circle (a thin ring, m r^2).
     assert BODY.inertia_kg_m2[2, 2] == pytest.approx(1755.0 * 0.931 ** 2 / 2 + 420.0 * 0.931 ** 2, rel=1e-12)

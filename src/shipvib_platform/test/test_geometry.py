@@ -8,7 +8,7 @@ from shipvib_platform.kinematics import inverse_kinematics
 
 
 def test_seed_parameters_and_documented_angles():
-    # Seed sec. 3.3 / design.md "eMotion-1500 (seed parameters)".
+    # Seed sec. 3.3, eMotion-1500 parameters (docs/models.md, platform).
     hx = emotion_1500()
     g = hx.geometry
     assert (g.base_radius_m, g.base_joint_height_m, g.base_pair_angle_deg) == (1.28, 0.172, 8.6)

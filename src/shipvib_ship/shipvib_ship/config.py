@@ -8,34 +8,15 @@ The ROS node ``ship_motion`` maps its parameters 1:1 onto these field names.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-from typing import Any
 
 from shipvib_common.constants import STANDARD_GRAVITY_M_S2
 from shipvib_common.errors import ConfigError
+from shipvib_common.lever_arm import check_point, point_param
 from shipvib_common.schema import Config, param
 
 #: Most waterplane cells (hull points): the wave evaluator holds 8 doubles per component and point.
 MAX_HULL_POINTS = 10_000
-
-#: Largest coordinate [m] of the point on board (``point_m``), well beyond any hull.
-MAX_POINT_M = 1000.0
-
-
-def point_param() -> Any:
-    """The ``point_m`` field, declared once for every configuration that takes it (ship and conditioner)."""
-    return param((0.0, 0.0, 0.0), "point on board where the motion is reproduced: x, y, z in the ship body frame "
-                 "(FLU) from the CG [m]", "m", rule=f"3 finite numbers, each in [-{MAX_POINT_M:g}, {MAX_POINT_M:g}] m")
-
-
-def check_point(value: tuple) -> None:
-    """The rule of ``point_m``: exactly 3 finite numbers in [-MAX_POINT_M, MAX_POINT_M] m; ConfigError if not."""
-    if not (len(value) == 3 and all(isinstance(v, float) and math.isfinite(v) and abs(v) <= MAX_POINT_M
-                                    for v in value)):
-        raise ConfigError(f"point_m must be 3 finite numbers [m], each in [-{MAX_POINT_M:g}, {MAX_POINT_M:g}] "
-                          f"(x, y, z in the ship body frame FLU from the CG), got {list(value)!r}")
-
 
 @dataclass(frozen=True)
 class ShipConfig(Config):

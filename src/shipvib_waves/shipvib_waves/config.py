@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from shipvib_common.errors import ConfigError
-from shipvib_common.schema import Config, param, spec_of
+from shipvib_common.schema import Config, param, spec_of, specs
 from shipvib_waves.constants import GRAVITY_M_S2
 from shipvib_waves.discretisation import FREQUENCY_SAMPLINGS
 from shipvib_waves.sea_state import sea_state
@@ -141,11 +141,12 @@ class SeaConfig(Config):
     def check(self) -> None:
         """The rules that involve several fields; raise ConfigError naming the parameter."""
         if self.hs_m == 0.0 and self.level == -1:
-            raise ConfigError(f"hs_m must be in (0, 30] m (or set level to 0..9), got {self.hs_m!r}")
+            raise ConfigError(f"hs_m must be in {specs(SeaConfig)['hs_m'].interval} (or set level to 0..9), "
+                              f"got {self.hs_m!r}")
         ittc_period = self._check_ittc_period()
         if self.tp_s == 0.0 and self.level == -1 and self.spectrum != "pierson-moskowitz" and not ittc_period:
-            raise ConfigError(f"tp_s must be in [0.5, 40] s for spectrum {self.spectrum!r} (or set level "
-                             f"to 0..9), got {self.tp_s!r}")
+            raise ConfigError(f"tp_s must be in {specs(SeaConfig)['tp_s'].interval} for spectrum {self.spectrum!r} "
+                              f"(or set level to 0..9), got {self.tp_s!r}")
         n_total = self.n_components * (1 if self.spreading == "long-crested" else self.n_directions)
         if n_total > MAX_COMPONENTS:
             raise ConfigError(f"n_components * n_directions must be at most {MAX_COMPONENTS} (memory of the point "
@@ -162,7 +163,7 @@ class SeaConfig(Config):
             )
 
     def _check_ittc_period(self) -> bool:
-        """Whether ITTC is given by T1 or Tz; ValueError for T1/Tz with another spectrum, both, or with tp_s."""
+        """Whether ITTC is given by T1 or Tz; ConfigError for T1/Tz with another spectrum, both, or with tp_s."""
         given = [name for name in ("t1_s", "tz_s") if getattr(self, name) != 0.0]
         if not given:
             return False

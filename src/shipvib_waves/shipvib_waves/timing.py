@@ -1,4 +1,4 @@
-"""Run timing: how many samples, how far apart, and how they are paced (design.md "Time").
+"""Run timing: how many samples, how far apart, and how they are paced (docs/time.md).
 
 Sample k of a run is at ``t_k = k * sample_period_ns`` (integer nanoseconds, exact).
 ``lockstep`` publishes sample k + W once sample k has come back from the plant (and, with

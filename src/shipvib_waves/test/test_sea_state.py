@@ -24,7 +24,7 @@ def test_hs_ranges_are_the_wmo_code(code, lo, hi):
 
 
 def test_level_6_is_4_to_6_m():
-    # Seed paper sec. 3.1 and design.md: level 6 = 4-6 m; Bales 1983: mean 5.0 m, modal Tp 12.4 s.
+    # Seed paper sec. 3.1: level 6 = 4-6 m; Bales 1983: mean 5.0 m, modal Tp 12.4 s.
     row = ss.sea_state(6)
     assert (row.hs_min_m, row.hs_max_m, row.hs_m, row.tp_s) == (4.0, 6.0, 5.0, 12.4)
 

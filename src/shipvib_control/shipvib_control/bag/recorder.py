@@ -30,13 +30,11 @@ from shipvib_common import contract
 from shipvib_common.errors import ConfigError
 from shipvib_common.manifest import node_name
 from shipvib_common.node_main import run_node
-from shipvib_common.param_files import param_file_text
 from shipvib_common.parameters import declare_config
 from shipvib_common.qos import DATA_QOS, LATCHED_QOS
 from shipvib_control.bag.recorder_config import RecorderConfig
 from shipvib_control.bag.sink import BagSink, bag_qos
-from shipvib_control.graph.configuration import check_param_files, config_of, resolved_sections
-from shipvib_waves.config import SeaConfig
+from shipvib_control.graph.configuration import run_record
 
 MESSAGE_CLASSES = {
     "rosgraph_msgs/msg/Clock": Clock,
@@ -50,11 +48,11 @@ MESSAGE_CLASSES = {
 LATCHED_TOPICS = frozenset({contract.HULL_POINTS, contract.RUN_COMPLETE, contract.RUN_PARAMETERS})
 
 
-def recorded_qos() -> dict:
-    """Offered QoS of every recorded topic, as written to the bag metadata."""
+def recorded_qos(topics: tuple[str, ...]) -> dict:
+    """Offered QoS of each recorded topic, as written to the bag metadata."""
     data = bag_qos(DATA_QOS.depth, reliable=True, transient_local=True)
     latched = bag_qos(LATCHED_QOS.depth, reliable=True, transient_local=True)
-    return {t: latched if t in LATCHED_TOPICS else data for t in contract.TOPIC_TYPES}
+    return {t: latched if t in LATCHED_TOPICS else data for t in topics}
 
 
 class Recorder(Node):
@@ -65,12 +63,15 @@ class Recorder(Node):
         cfg = declare_config(self, RecorderConfig)
         path = Path(cfg.bag_path or time.strftime("bags/run-%Y%m%dT%H%M%SZ", time.gmtime()))
         files = [Path(p) for p in cfg.params_files]
-        for f in files:
-            if not f.is_file():
-                raise ConfigError(f"params_files: cannot read {f}: no such file")
-        configs = check_param_files(files)
         try:
-            self.sink = BagSink(path, recorded_qos(), stamped_at_zero=LATCHED_TOPICS - {contract.RUN_COMPLETE})
+            parameters, sea = run_record(files, cfg.nodes, cfg.sea)
+        except ConfigError as err:
+            raise ConfigError(f"params_files: {err}") from None
+        subscribed = cfg.record_topics or tuple(t for t in contract.TOPIC_TYPES if t != contract.RUN_PARAMETERS)
+        self.per_sample = tuple(t for t in contract.PER_SAMPLE_TOPICS if t in subscribed)
+        try:
+            self.sink = BagSink(path, recorded_qos((*subscribed, contract.RUN_PARAMETERS)),
+                                stamped_at_zero=LATCHED_TOPICS - {contract.RUN_COMPLETE})
         except (WriterError, OSError) as err:
             raise ConfigError(f"bag_path: cannot create the bag {path}: {err}") from err
         self.done = Future()
@@ -87,24 +88,21 @@ class Recorder(Node):
                 LATCHED_QOS if topic in LATCHED_TOPICS else DATA_QOS,
                 raw=True,
             )
-            for topic, kind in contract.TOPIC_TYPES.items()
-            if topic != contract.RUN_PARAMETERS
+            for topic, kind in ((t, contract.TOPIC_TYPES[t]) for t in subscribed)
         ]
-        self._store_parameters(files, configs)
+        self._store_parameters(files, parameters, sea)
         self._ready_pub = self.create_publisher(Bool, contract.RECORDER_READY, LATCHED_QOS)
         self._recorded_pub = self.create_publisher(UInt64, contract.RECORDED, DATA_QOS)
         self._ready = False
         self._timer = self.create_timer(0.05, self._poll)
         self.get_logger().info(f"recording to {path}")
 
-    def _store_parameters(self, files: list[Path], configs: dict[str, tuple]) -> None:
-        """The run's files by name, and every node's parameters as they run (a complete parameter file)."""
-        text = param_file_text(resolved_sections(configs), "every parameter of every node of the run, as resolved "
-                               "from: " + ", ".join(str(p) for p in files))
+    def _store_parameters(self, files: list[Path], parameters: str, sea: str) -> None:
+        """The run's files by name, every node's parameters as they run, and the sea."""
         self.sink.set_custom_data("shipvib.params_files", ",".join(str(p) for p in files))
-        self.sink.set_custom_data("shipvib.parameters", text)
-        self.sink.set_custom_data("shipvib.sea", config_of(configs, SeaConfig).describe())
-        self.sink.write(contract.RUN_PARAMETERS, serialize_message(String(data=text)))
+        self.sink.set_custom_data("shipvib.parameters", parameters)
+        self.sink.set_custom_data("shipvib.sea", sea)
+        self.sink.write(contract.RUN_PARAMETERS, serialize_message(String(data=parameters)))
 
     def _on_message(self, topic: str, data: bytes) -> None:
         if not self.done.done():
@@ -117,7 +115,7 @@ class Recorder(Node):
 
     def held(self) -> int:
         """Samples the bag holds on every per-sample topic."""
-        return min(self.sink.counts[t] for t in contract.PER_SAMPLE_TOPICS)
+        return min(self.sink.counts[t] for t in self.per_sample)
 
     def _report_progress(self) -> None:
         """Publish the number of samples held on every per-sample topic when it grows."""
@@ -139,7 +137,7 @@ class Recorder(Node):
         if self.held() >= self._expected:
             self._close(f"run complete: {self._expected} samples on each topic")
         elif time.monotonic() - self._complete_wall > self._timeout:
-            missing = {t: self._expected - self.sink.counts[t] for t in contract.PER_SAMPLE_TOPICS
+            missing = {t: self._expected - self.sink.counts[t] for t in self.per_sample
                        if self.sink.counts[t] < self._expected}
             self.get_logger().error(f"closing with samples missing after {self._timeout} s: {missing}")
             self.exit_code = 1

@@ -16,8 +16,9 @@ from pathlib import Path
 from typing import Any
 
 from shipvib_common.errors import ConfigError
-from shipvib_common.manifest import GRAPH, NodeSpec
-from shipvib_common.param_files import param_file_sections, resolve_node_values
+from shipvib_common.manifest import ALL_NODES, GRAPH, NodeSpec
+from shipvib_common.param_files import param_file_sections, param_file_text, resolve_node_values
+from shipvib_waves.config import SeaConfig
 
 #: Parameters every rclpy node declares or reads by itself.
 RCLPY_PARAMETERS = frozenset({"use_sim_time", "start_type_description_service"})
@@ -36,6 +37,18 @@ def node_parameters(graph: tuple[NodeSpec, ...] = GRAPH) -> dict[str, frozenset[
     }
 
 
+def graph_of(names: Iterable[str]) -> tuple[NodeSpec, ...]:
+    """The nodes of the manifest with these names, in start order (no names: the whole graph)."""
+    names = list(names)
+    if not names:
+        return GRAPH
+    known = {spec.name: spec for spec in ALL_NODES}
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise ConfigError(f"nodes must be nodes of the manifest ({', '.join(known)}), got {unknown[0]!r}")
+    return tuple(known[n] for n in names)
+
+
 def _sections(sources: Iterable[Path | str | tuple[str, Sections]]) -> list[tuple[str, Sections]]:
     """Each source as (its name for messages, its sections)."""
     out = []
@@ -48,8 +61,12 @@ def _sections(sources: Iterable[Path | str | tuple[str, Sections]]) -> list[tupl
 
 
 def check_names(sources: list[tuple[str, Sections]], graph: tuple[NodeSpec, ...] = GRAPH) -> None:
-    """ConfigError for a node section no node has, or a name its node (``/**``: any node) does not declare."""
-    known = node_parameters(graph)
+    """ConfigError for a node section no node has, or a name its node (``/**``: any node) does not declare.
+
+    A section of a node of the manifest that is not in ``graph`` (a replay runs part of the graph)
+    is checked all the same: the same files serve every graph.
+    """
+    known = node_parameters(tuple({spec.name: spec for spec in (*ALL_NODES, *graph)}.values()))
     everything = frozenset().union(*known.values())
     for where, sections in sources:
         for section, names in sections.items():
@@ -90,6 +107,20 @@ def config_of(configs: dict[str, tuple[Any, ...]], cls: type) -> Any:
     """The one configuration of class ``cls`` among every node's."""
     (found,) = [c for node in configs.values() for c in node if isinstance(c, cls)]
     return found
+
+
+def run_record(files: Iterable[Path | str], nodes: Iterable[str] = (), sea: str = "") -> tuple[str, str]:
+    """What a bag keeps of a run's parameters: every node's parameters as a parameter file, and the sea in one line.
+
+    ``nodes`` are the run's nodes (none: the whole graph); ``sea`` says what drives the run when
+    it is not the wave generator's sea (a replay).
+    """
+    files = [Path(f) for f in files]
+    configs = check_param_files(files, graph_of(nodes))
+    text = param_file_text(resolved_sections(configs), "every parameter of every node of the run, as resolved "
+                           "from: " + ", ".join(str(f) for f in files))
+    waves = [c for node in configs.values() for c in node if isinstance(c, SeaConfig)]
+    return text, sea or (waves[0].describe() if waves else "")
 
 
 def resolved_sections(configs: dict[str, tuple[Any, ...]]) -> dict[str, dict[str, Any]]:

@@ -6,12 +6,15 @@ with intra-process wake-ups; used by the graph tests and ``bench/bench_graph.py`
 
 from __future__ import annotations
 
+import tempfile
 from pathlib import Path
 
 import rclpy
 from rclpy.experimental import EventsExecutor
 
 from shipvib_common.manifest import GRAPH, NodeSpec
+from shipvib_common.param_files import param_file_text
+from shipvib_control.graph.launcher import declared_specs, override_sections, recorder_parameters
 
 
 def run_graph_in_process(param_files: list[Path], bag: Path, timeout_s: float = 300.0,
@@ -22,10 +25,16 @@ def run_graph_in_process(param_files: list[Path], bag: Path, timeout_s: float = 
     nodes the messages per recorded topic, samples published, deadline misses, samples the
     conditioner limited, wall time from the first paced sample to the last.
     """
-    args = ["--ros-args"]
-    for f in param_files:
-        args += ["--params-file", str(f)]
-    args += ["-p", f"bag_path:={bag}", "-p", f"params_files:=[{','.join(repr(str(f)) for f in param_files)}]"]
+    with tempfile.TemporaryDirectory() as tmp:
+        files = [*param_files, Path(tmp) / "run.yaml"]
+        declared = declared_specs(graph)  # the recorder's run parameters, as the launcher writes them
+        values = {k: v for k, v in recorder_parameters(graph, bag, files).items() if k in declared}
+        files[-1].write_text(param_file_text(override_sections(values, graph)))
+        args = ["--ros-args", *(a for f in files for a in ("--params-file", str(f)))]
+        return _spin(args, timeout_s, graph)
+
+
+def _spin(args: list[str], timeout_s: float, graph: tuple[NodeSpec, ...]) -> dict:
     context = rclpy.Context()
     rclpy.init(args=args, context=context)
     nodes = {}

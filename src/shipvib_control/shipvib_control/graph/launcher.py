@@ -2,7 +2,9 @@
 
     shipvib-run [--case 1|2] [--level 0-9] [--hs M] [--tp S] [--heading DEG] [--spectrum NAME]
                 [--spreading NAME] [--duration S] [--seed N] [--mode lockstep|realtime]
-                [--params FILE]... [--bag DIR] [--report] [--print-commands] [--workspace DIR]
+                [--replay BAG | --motion CSV [--convention ned-frd|enu-flu] [--angles deg|rad]]
+                [--params FILE]... [--bag DIR] [--report] [--print-commands]
+                [--workspace DIR] [--log-dir DIR]
 
 Parameters come from the workspace's ``params/graph.yaml`` and ``params/case<N>.yaml``, then the
 ``--level`` reset (the level's own Hs and modal Tp replace the case's), the ``--params`` files,
@@ -34,13 +36,19 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import yaml
+
+from shipvib_common import contract
 from shipvib_common.errors import ConfigError
-from shipvib_common.manifest import GRAPH, NodeSpec
+from shipvib_common.manifest import GRAPH, PLAYER, REPLAY_GRAPH, NodeSpec, recorded_topics
 from shipvib_common.param_files import param_file_text
 from shipvib_common.schema import Spec, specs
+from shipvib_control.bag.metadata import custom_data
+from shipvib_control.bag.playback import Playback
 from shipvib_control.graph.configuration import check_param_files, config_of
 from shipvib_control.graph.domain import free_domain
 from shipvib_control.graph.supervisor import Supervisor
+from shipvib_control.motion.record import ANGLE_UNITS, CONVENTIONS, DEFAULT_ANGLES, DEFAULT_CONVENTION
 from shipvib_waves.config import SeaConfig
 
 PROG = "shipvib-run"
@@ -76,10 +84,13 @@ OPTIONS: tuple[Option, ...] = (
     Option("--duration", "duration_s", "simulated duration [s]", "DURATION"),
     Option("--seed", "seed", "seed of the random wave phases", "SEED"),
     Option("--mode", "mode", "lockstep (sim time, lossless) or realtime (wall-paced)", "MODE"),
+    Option("--point", "point_m", "point on board whose motion the platform reproduces: 'X Y Z' [m] in the ship "
+           "body frame (FLU: x forward, y port, z up) from the CG", "POINT"),
     Option("--bag", "bag_path", "bag directory to create (default: bags/run-<UTC time>-<sea>)"),
 )
 #: Make variables of the launcher's own options (the others are in OPTIONS).
-LAUNCHER_MAKE_VARIABLES = {"CASE": "--case", "LEVEL": "--level", "PARAMS": "--params"}
+LAUNCHER_MAKE_VARIABLES = {"CASE": "--case", "LEVEL": "--level", "PARAMS": "--params", "BAG": "--replay",
+                           "MOTION": "--motion", "CONVENTION": "--convention", "ANGLES": "--angles"}
 
 
 def declared_specs(graph: tuple[NodeSpec, ...] = GRAPH) -> dict[str, Spec]:
@@ -100,10 +111,12 @@ def option_value(option: Option, text: str, spec: Spec) -> Any:
                 raise ValueError
         elif spec.kind is int:
             value = int(text)
+        elif spec.kind is tuple:  # numbers apart by spaces or commas: "40 5 10"
+            value = tuple(float(v) for v in text.replace(",", " ").split())
         else:
             value = text
     except ValueError:
-        kind = "a whole number" if spec.kind is int else "a finite number"
+        kind = {int: "a whole number", tuple: "numbers apart by spaces"}.get(spec.kind, "a finite number")
         raise ConfigError(f"{shown}: must be {kind}") from None
     if option.to_parameter is not None:
         value = option.to_parameter(value)
@@ -125,6 +138,12 @@ def override_sections(values: dict[str, Any], graph: tuple[NodeSpec, ...] = GRAP
     if unknown:
         raise ConfigError(f"no node of the graph declares {', '.join(sorted(unknown))}")
     return sections
+
+
+def recorder_parameters(graph: tuple[NodeSpec, ...], bag: Path, param_files: list[Path]) -> dict[str, Any]:
+    """What the recorder of a run of ``graph`` must know: its bag, the run's files, nodes and topics."""
+    return {"bag_path": str(bag), "params_files": [str(f) for f in param_files], "nodes": [n.name for n in graph],
+            "record_topics": list(recorded_topics(graph))}
 
 
 def node_command(node: NodeSpec, workspace: Path, param_files: list[Path], env: dict[str, str]) -> list[str]:
@@ -154,7 +173,7 @@ def domain_environment(env: dict[str, str]) -> dict[str, str]:
     env = dict(env)
     given = env.get("ROS_DOMAIN_ID", "")
     if given:
-        if not given.isdigit() or int(given) > MAX_DOMAIN_ID:
+        if not (given.isascii() and given.isdigit()) or int(given) > MAX_DOMAIN_ID:
             raise ConfigError(f"ROS_DOMAIN_ID must be a whole number in [0, {MAX_DOMAIN_ID}], got {given!r}")
     else:
         first, last = DOMAIN_RANGE
@@ -177,6 +196,13 @@ def parse_args(argv: list[str] | None, graph: tuple[NodeSpec, ...] = GRAPH) -> a
         parser.add_argument(option.flag, metavar="VALUE", help=f"{option.help} -> {option.parameter}{allowed}")
     parser.add_argument("--params", action="append", default=[], type=Path, metavar="FILE",
                         help="an extra ROS 2 parameter file (repeatable), applied after the case")
+    parser.add_argument("--replay", type=Path, metavar="BAG",
+                        help="re-drive the platform from a bag's /ship/pose (a run's, or an imported motion record)")
+    parser.add_argument("--motion", type=Path, metavar="CSV",
+                        help="import a measured motion record (shipvib-motion import) and replay it")
+    parser.add_argument("--convention", choices=CONVENTIONS, default=DEFAULT_CONVENTION,
+                        help="--motion: the record's frames (ned-frd: the usual marine one; enu-flu: REP 103)")
+    parser.add_argument("--angles", choices=ANGLE_UNITS, default=DEFAULT_ANGLES, help="--motion: unit of the angles")
     parser.add_argument("--report", action="store_true", help="print the tracking report of the bag at the end")
     parser.add_argument("--print-commands", action="store_true", help="print the per-node commands and stop")
     parser.add_argument("--workspace", type=Path, help="the colcon workspace (default: ros2_ws above the cwd)")
@@ -195,51 +221,148 @@ class RunPlan:
     configs: dict[str, tuple]
     commands: list[tuple[str, list[str]]]
     env: dict[str, str]
+    graph: tuple[NodeSpec, ...] = GRAPH
+    sea: str = ""  # what drives the run, in one line
 
 
 def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
              environ: dict[str, str] | None = None) -> RunPlan:
-    """Check the options and the parameters, name the run, write its parameter files: ConfigError if refused."""
+    """Check the options and the parameters, name the run, write its parameter files: ConfigError if refused.
+
+    With ``--replay BAG`` the graph is the manifest's replay graph (the player in place of the wave
+    generator and the ship), whatever ``graph`` says.
+    """
     workspace = find_workspace(args.workspace)
     root = workspace.parent
     env = domain_environment(dict(os.environ if environ is None else environ))
     if not shutil.which("ros2", path=env.get("PATH")) and not (workspace / "install" / "setup.sh").is_file():
         raise ConfigError(f"no colcon install in {workspace / 'install'}: run 'make build' first")
-    case_file = workspace / "params" / f"case{args.case}.yaml"
-    if not case_file.is_file():
-        cases = sorted(p.stem.removeprefix("case") for p in (workspace / "params").glob("case*.yaml"))
-        raise ConfigError(f"--case must be one of {', '.join(cases)}, got {args.case!r}")
     extra = []
     for path in args.params:
         if not path.is_file():
             raise ConfigError(f"--params: no such file: {path}")
         extra.append(path.resolve())
+    if args.motion is not None:
+        if args.replay is not None:
+            raise ConfigError("--motion and --replay: give one (a motion record is imported, then replayed)")
+        args.replay = import_motion(args.motion, args.convention, args.angles, (args.log_dir or root / "log"))
+    if args.replay is not None:
+        graph = REPLAY_GRAPH
     known = declared_specs(graph)
-    values = {o.parameter: option_value(o, getattr(args, o.flag[2:]), known[o.parameter])
-              for o in OPTIONS if getattr(args, o.flag[2:]) is not None}
-    level = {} if args.level is None else {"level": args.level, "hs_m": 0.0, "tp_s": 0.0}
-    head = [workspace / "params" / "graph.yaml", case_file]
-    sources = [*head, *([("--level", override_sections(level, graph))] if level else []), *extra]
-    configs = check_param_files([*sources, ("the options", override_sections(values, graph))], graph)
-    run_id = time.strftime("run-%Y%m%dT%H%M%SZ", time.gmtime()) + "-" + config_of(configs, SeaConfig).label()
+    values = {}
+    for o in OPTIONS:
+        text = getattr(args, o.flag[2:])
+        if text is not None:
+            if o.parameter not in known:
+                raise ConfigError(f"{o.flag}: not for this run (no node of it declares {o.parameter})")
+            values[o.parameter] = option_value(o, text, known[o.parameter])
+    sources = _sea_sources(args, workspace, graph) if args.replay is None else _replay_sources(args, graph)
+    head = [workspace / "params" / "graph.yaml", *sources.files]
+    generated = [(comment, sections) for _, comment, sections in sources.generated]
+    configs = check_param_files([*head, *generated, *extra, ("the options", override_sections(values, graph))], graph)
+    run_id, run_dir = _new_run_dir((args.log_dir or root / "log").absolute(), sources.kind, sources.label(configs))
     bag = Path(values.pop("bag_path", root / "bags" / run_id)).absolute()
     if bag.exists():
+        run_dir.rmdir()
         raise ConfigError(f"--bag: the bag directory {bag} exists already")
-    run_dir = (args.log_dir or root / "log").absolute() / run_id
-    run_dir.mkdir(parents=True, exist_ok=False)
     files = [*head]
-    if level:
-        files.append(run_dir / "level.yaml")
-        files[-1].write_text(param_file_text(override_sections(level, graph), "--level: the level's Hs and Tp"))
+    for name, comment, sections in sources.generated:
+        files.append(run_dir / f"{name}.yaml")
+        files[-1].write_text(param_file_text(sections, comment))
     files += extra
     files.append(run_dir / "overrides.yaml")
-    recorded = [str(f) for f in files]
-    run_values = {**values, "run_id": run_id, "bag_path": str(bag), "params_files": recorded}
+    run_values = {**values, **recorder_parameters(graph, bag, files)}
+    if any("run_id" in specs(c) for n in graph for c in n.config_classes()):
+        run_values["run_id"] = run_id
     files[-1].write_text(param_file_text(override_sections(run_values, graph), f"options of {PROG} for {run_id}"))
     configs = check_param_files(files, graph)
     env.setdefault("ROS_LOG_DIR", str(run_dir / "ros"))
     commands = [(f"{n.package}/{n.executable}", node_command(n, workspace, files, env)) for n in graph]
-    return RunPlan(run_id, bag, run_dir, files, configs, commands, env)
+    return RunPlan(run_id, bag, run_dir, files, configs, commands, env, graph, sources.describe(configs))
+
+
+def _new_run_dir(log_dir: Path, kind: str, label: str) -> tuple[str, Path]:
+    """A run id (UTC to the millisecond, then what ran) and its directory, created atomically (never shared)."""
+    log_dir.mkdir(parents=True, exist_ok=True)
+    now = time.time()
+    stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime(now)) + f".{int(now * 1000) % 1000:03d}Z"
+    for attempt in range(100):
+        run_id = f"{kind}-{stamp}-{label}" + (f"-{attempt + 1}" if attempt else "")
+        try:
+            (log_dir / run_id).mkdir()
+        except FileExistsError:
+            continue  # another run started in the same millisecond: take the next name
+        return run_id, log_dir / run_id
+    raise ConfigError(f"cannot create a run directory in {log_dir}: every name of this millisecond is taken")
+
+
+def import_motion(record: Path, convention: str, angles: str, log_dir: Path) -> Path:
+    """``shipvib-motion import`` of a motion record into ``log/imports/``; the bag, or ConfigError."""
+    from shipvib_control.motion import cli
+
+    out_dir = log_dir.absolute() / "imports"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
+    out = out_dir / f"{record.stem}-{stamp}-{os.getpid()}"
+    if cli.main(["import", str(record), "--out", str(out), "--convention", convention, "--angles", angles]) != 0:
+        raise ConfigError(f"--motion: {record} was not imported (above)")
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class Sources:
+    """What a kind of run adds to ``graph.yaml``: files, generated files (name, comment, sections), its name."""
+
+    kind: str  # "run" or "replay": the run id's first word
+    files: list[Path]
+    generated: list[tuple[str, str, dict]]
+    label: Callable[[dict], str]  # the run id's last part, from every node's configurations
+    describe: Callable[[dict], str]  # what drives the run, in one line
+
+
+def _sea_sources(args: argparse.Namespace, workspace: Path, graph: tuple[NodeSpec, ...]) -> Sources:
+    """A simulated sea: the case file and the ``--level`` reset; runs are named after their sea."""
+    case_file = workspace / "params" / f"case{args.case}.yaml"
+    if not case_file.is_file():
+        cases = sorted(p.stem.removeprefix("case") for p in (workspace / "params").glob("case*.yaml"))
+        raise ConfigError(f"--case must be one of {', '.join(cases)}, got {args.case!r}")
+    generated = []
+    if args.level is not None:
+        level = {"level": args.level, "hs_m": 0.0, "tp_s": 0.0}
+        generated.append(("level", "--level: the level's Hs and modal Tp", override_sections(level, graph)))
+    return Sources("run", [case_file], generated, lambda configs: config_of(configs, SeaConfig).label(),
+                   lambda configs: config_of(configs, SeaConfig).describe())
+
+
+def _replay_sources(args: argparse.Namespace, graph: tuple[NodeSpec, ...]) -> Sources:
+    """A replay: the player plays the bag's /ship/pose and /clock in lockstep.
+
+    The conditioner's and the plant's parameters are those stored in the bag (``--params`` files
+    and options win over them); the sample rate is the bag's.
+    """
+    for flag in ("case", "level"):
+        if getattr(args, flag) not in (None, "1"):
+            raise ConfigError(f"--{flag}: not for a replay (the motion comes from the bag)")
+    source = args.replay.absolute()
+    playback = Playback(source, topics=(contract.SHIP_POSE,), clock=True)
+    stored = custom_data(source)
+    sections = {}
+    if stored.get("shipvib.parameters"):
+        kept = {n.name for n in graph if not n.ends_run and n is not PLAYER}
+        sections = {k: v for k, v in yaml.safe_load(stored["shipvib.parameters"]).items() if k in kept}
+    sections = {k: dict(v["ros__parameters"]) for k, v in sections.items()}
+    rate = playback.sample_rate_hz()
+    for node in graph:
+        if "sample_rate_hz" in {f for c in node.config_classes() for f in specs(c)}:
+            sections.setdefault(node.name, {})["sample_rate_hz"] = rate
+    player = {"source_bag": str(source), "topics": [contract.SHIP_POSE], "clock": True, "lockstep": True,
+              "wait_for_recorder": True, "linger": True}
+    sections[PLAYER.name] = {**sections.get(PLAYER.name, {}), **player}
+    sea = stored.get("shipvib.sea", "")
+    described = f"replay of {source.name}" + (f": {sea}" if sea else "")
+    sections.setdefault("recorder", {})["sea"] = described
+    comment = f"--replay: the player, and the conditioner and plant of {source}"
+    return Sources("replay", [], [("replay", comment, sections)], lambda _: source.name, lambda _: described)
 
 
 def _say(text: str, stream=sys.stdout) -> None:
@@ -253,7 +376,7 @@ def _say(text: str, stream=sys.stdout) -> None:
 def print_plan(plan: RunPlan) -> None:
     """The run's name, sea, domain and the per-node command lines."""
     _say(f"run {plan.run_id}")
-    _say(f"sea: {config_of(plan.configs, SeaConfig).describe()}")
+    _say(f"sea: {plan.sea}")
     _say(f"domain {plan.env['ROS_DOMAIN_ID']} ({plan.env['ROS_AUTOMATIC_DISCOVERY_RANGE']}), logs {plan.run_dir}")
     for _, argv in plan.commands:
         _say("  " + shlex.join(argv))
@@ -264,7 +387,12 @@ def supervise(plan: RunPlan, graph: tuple[NodeSpec, ...] = GRAPH, grace_s: float
     ends_run = {f"{n.package}/{n.executable}" for n in graph if n.ends_run}
     log = lambda text: _say(f"{PROG}: {text}", sys.stderr)  # noqa: E731
     with Supervisor(plan.commands, env=plan.env, grace_s=grace_s, log=log) as sup:
-        sup.start()
+        try:
+            sup.start()
+        except OSError as err:  # an executable that cannot be started (a broken ros2 on PATH, say)
+            _say(f"{PROG}: cannot start {err.filename}: {err.strerror}", sys.stderr)
+            sup.stop_all()
+            return EXIT_FAILED
         first = sup.wait_first_exit()
         if first is None:
             _say(f"{PROG}: interrupted, stopping every node", sys.stderr)
@@ -301,6 +429,14 @@ def grace_seconds(environ: dict[str, str]) -> float:
 
 def main(argv: list[str] | None = None, graph: tuple[NodeSpec, ...] = GRAPH) -> int:
     """Plan, print and run; exit statuses 0, 1, 2 and 130 as in the module docstring."""
+    try:
+        return _main(argv, graph)
+    except KeyboardInterrupt:  # Ctrl-C before the nodes run (supervision takes the signals over)
+        _say(f"{PROG}: interrupted before the run started", sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _main(argv: list[str] | None, graph: tuple[NodeSpec, ...]) -> int:
     args = parse_args(argv, graph)
     try:
         grace_s = grace_seconds(dict(os.environ))
@@ -315,7 +451,7 @@ def main(argv: list[str] | None = None, graph: tuple[NodeSpec, ...] = GRAPH) -> 
     if missing:
         _say(f"{PROG}: no executable {missing[0]}: run 'make build' first", sys.stderr)
         return EXIT_REFUSED  # the install lacks a node of the manifest (not rebuilt since it was added)
-    code = supervise(plan, graph, grace_s)
+    code = supervise(plan, plan.graph, grace_s)
     if code == EXIT_OK and args.report:
         from shipvib_control.bag import report
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from shipvib_common.manifest import GRAPH, NodeSpec
+from shipvib_common.manifest import ALL_NODES, NodeSpec
 from shipvib_common.schema import field_default, spec_of
 from shipvib_control.graph.configuration import RCLPY_PARAMETERS
 from shipvib_control.graph.launcher import LAUNCHER_MAKE_VARIABLES, OPTIONS, declared_specs
@@ -82,7 +82,7 @@ def options_section() -> str:
     return "\n".join(lines) + "\n"
 
 
-def render(graph: tuple[NodeSpec, ...] = GRAPH) -> str:
+def render(graph: tuple[NodeSpec, ...] = ALL_NODES) -> str:
     """The whole reference."""
     header = HEADER.format(rclpy=", ".join(f"`{name}`" for name in sorted(RCLPY_PARAMETERS)))
     return "\n".join([header, options_section(), *(node_section(n) for n in graph)])
