@@ -13,7 +13,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from shipvib_control.graph.launcher import domain_environment
+from shipvib_control.graph.domain import domain_environment
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "support"))

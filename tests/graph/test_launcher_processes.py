@@ -16,7 +16,8 @@ from shipvib_control.graph.domain import free_domain
 
 pytestmark = pytest.mark.integration
 
-TOOLS = {"shipvib_waves": ["shipvib-waves"], "shipvib_control": ["shipvib-report", "shipvib-offline", "shipvib-run"]}
+TOOLS = {"shipvib_waves": ["shipvib-waves"],
+         "shipvib_control": ["shipvib-report", "shipvib-offline", "shipvib-run", "shipvib-play", "shipvib-motion"]}
 EXECUTABLES = {node.package: [] for node in GRAPH}
 for node in GRAPH:
     EXECUTABLES[node.package].append(node.executable)

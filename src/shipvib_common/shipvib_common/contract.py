@@ -1,4 +1,4 @@
-"""The topic contract of design.md, in one place: names, layout field names, frames.
+"""The topic contract (docs/topics.md), in one place: names, layout field names, frames.
 
 Labelled Float64MultiArray layouts (see ``shipvib_common.multiarray``) are row-major
 2-D arrays: ``dim[0]`` counts the fields and its label lists their names,
@@ -26,7 +26,7 @@ LEG_STATE_FIELDS = ("length_m", "velocity_m_s", "force_n")
 
 N_LEGS = 6
 
-# Topics beyond the seven of design.md (allowed by it: "more topics are welcome").
+# Topics beyond the seven of the original contract (it allows more: "more topics are welcome").
 HULL_POINTS = "/ship/hull_points"  # latched: hull sample points (fields x_m, y_m; world ENU, mean position)
 RECORDER_READY = "/shipvib/recorder_ready"  # latched std_msgs/Bool: the recorder has matched every topic
 RECORDED = "/shipvib/recorded"  # std_msgs/UInt64: samples the recorder holds on every per-sample topic

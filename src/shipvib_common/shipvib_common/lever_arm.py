@@ -52,6 +52,28 @@ def point_acceleration(acceleration_m_s2: ArrayLike, omega_rad_s: ArrayLike, alp
             + np.cross(omega, np.cross(omega, rho)))
 
 
+def point_motion_rows(position_m: tuple, rotation_rows: tuple, point_body_m: tuple, velocity_m_s: tuple,
+                      omega_rad_s: tuple, acceleration_m_s2: tuple, alpha_rad_s2: tuple) -> tuple[tuple, tuple, tuple]:
+    """p_P, v_P, a_P of one sample on plain floats: the per-sample form of the three laws above.
+
+    ``rotation_rows`` holds R's nine entries row by row (``rotation.rotation_rows``); every vector is
+    3 floats, world frame. A test pins it to :func:`point_position`, :func:`point_velocity` and
+    :func:`point_acceleration` (numpy on 3-vectors costs ten times the arithmetic here).
+    """
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_rows
+    x, y, z = point_body_m
+    h0, h1, h2 = r00 * x + r01 * y + r02 * z, r10 * x + r11 * y + r12 * z, r20 * x + r21 * y + r22 * z  # rho = R r
+    w0, w1, w2 = omega_rad_s
+    b0, b1, b2 = alpha_rad_s2
+    c0, c1, c2 = w1 * h2 - w2 * h1, w2 * h0 - w0 * h2, w0 * h1 - w1 * h0  # omega x rho
+    position = (position_m[0] + h0, position_m[1] + h1, position_m[2] + h2)
+    velocity = (velocity_m_s[0] + c0, velocity_m_s[1] + c1, velocity_m_s[2] + c2)
+    acceleration = (acceleration_m_s2[0] + (b1 * h2 - b2 * h1) + (w1 * c2 - w2 * c1),  # + alpha x rho
+                    acceleration_m_s2[1] + (b2 * h0 - b0 * h2) + (w2 * c0 - w0 * c2),  # + omega x (omega x rho)
+                    acceleration_m_s2[2] + (b0 * h1 - b1 * h0) + (w0 * c1 - w1 * c0))
+    return position, velocity, acceleration
+
+
 #: Largest coordinate [m] of the point on board (``point_m``), well beyond any hull.
 MAX_POINT_M = 1000.0
 

@@ -128,3 +128,14 @@ def test_the_stop_grace_time_is_a_number_of_seconds():
     assert launcher.grace_seconds({}) == 20.0 and launcher.grace_seconds({"SHIPVIB_STOP_GRACE_S": "2.5"}) == 2.5
     with pytest.raises(ConfigError, match="SHIPVIB_STOP_GRACE_S must be a number of seconds >= 0, got 'soon'"):
         launcher.grace_seconds({"SHIPVIB_STOP_GRACE_S": "soon"})
+
+
+def test_the_point_option_sets_the_ship_and_the_conditioner_and_the_report_names_it(workspace, capsys):
+    from shipvib_control.graph import offline
+
+    p = plan(workspace, "--point", "40 5 10", "--duration", "2")
+    overrides = yaml.safe_load((p.run_dir / "overrides.yaml").read_text())
+    for node in ("ship_motion", "signal_conditioner"):
+        assert overrides[node]["ros__parameters"]["point_m"] == [40.0, 5.0, 10.0]
+    assert offline.main([str(f) for f in p.param_files]) == 0
+    assert "point on board: x 40 y 5 z 10 m from the CG (body FLU)" in capsys.readouterr().out

@@ -12,7 +12,8 @@ from rosbags.rosbag2 import Reader
 
 from shipvib_common import contract
 from shipvib_common.rotation import euler_from_quaternion
-from shipvib_control.bag.reader import custom_data, messages
+from shipvib_control.bag.metadata import custom_data
+from shipvib_control.bag.reader import messages
 from shipvib_control.motion import cli
 from shipvib_control.motion.record import import_record
 

@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from shipvib_common.errors import DivergedError
-from shipvib_common.rotation import euler_rate_matrix, rotation_matrix
+from shipvib_common.rotation import euler_rate_matrix, rotation_matrix, rotation_rows
 from shipvib_ship.config import ShipConfig
 from shipvib_ship.hull import BoxHull
 from shipvib_ship.rigid_body import coriolis_force, kinematics
@@ -153,10 +153,17 @@ class ShipMotion:
         alpha = d(R nu2)/dt = R nu2_dot (S(nu2) nu2 = 0).
         """
         rates = self._rates(self._state, self.loads.wave_moments(self._checked_wave(wave, "wave")).tolist())
-        rot = rotation_matrix(*self._state[3:6])
-        nu1, nu2 = np.array(self._state[6:9]), np.array(self._state[9:12])
-        nu1_dot, nu2_dot = np.array(rates[6:9]), np.array(rates[9:12])
-        return WorldRates(rot @ nu1, rot @ nu2, rot @ (nu1_dot + np.cross(nu2, nu1)), rot @ nu2_dot)
+        r = rotation_rows(*self._state[3:6])  # seed eq. (4), on floats (per sample: numpy costs more here)
+
+        def rotate(a: float, b: float, c: float) -> np.ndarray:
+            return np.array([r[0] * a + r[1] * b + r[2] * c, r[3] * a + r[4] * b + r[5] * c,
+                             r[6] * a + r[7] * b + r[8] * c])
+
+        u, v, w, p, q, s = self._state[6:12]
+        du, dv, dw, dp, dq, ds = rates[6:12]
+        return WorldRates(rotate(u, v, w), rotate(p, q, s),
+                          rotate(du + (q * w - s * v), dv + (s * u - p * w), dw + (p * v - q * u)),  # nu2 x nu1
+                          rotate(dp, dq, ds))
 
     @property
     def time_s(self) -> float:

@@ -17,8 +17,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from shipvib_common.lever_arm import point_acceleration, point_position, point_velocity
-from shipvib_common.rotation import rotation_matrix
+from shipvib_common.lever_arm import point_motion_rows
+from shipvib_common.rotation import rotation_rows
 from shipvib_ship.motion import ShipMotion
 
 
@@ -40,7 +40,7 @@ class SampledShip:
         # World ENU origin on the still-water surface above the mean CG position:
         # the CG rests KG - T above the water plane.
         self._rest = np.array([0.0, 0.0, -motion.hull.z_waterplane_m])
-        self._point = np.array(motion.config.point_m)
+        self._point = tuple(motion.config.point_m)
         self._wave: np.ndarray | None = None
         self._t_ns = 0
 
@@ -59,8 +59,7 @@ class SampledShip:
         if self._wave is None:
             raise RuntimeError("point_motion needs a sample first")
         v, omega, a, alpha = self.motion.world_rates(self._wave)
-        rot = rotation_matrix(*self.motion.rpy_rad)
-        r = self._point
-        return PointMotion(point_position(self._rest + self.motion.position_m, rot, r),
-                           point_velocity(v, omega, rot, r), omega,
-                           point_acceleration(a, omega, alpha, rot, r), alpha)
+        position, velocity, acceleration = point_motion_rows(
+            tuple((self._rest + self.motion.position_m).tolist()), rotation_rows(*self.motion.rpy_rad.tolist()),
+            self._point, tuple(v.tolist()), tuple(omega.tolist()), tuple(a.tolist()), tuple(alpha.tolist()))
+        return PointMotion(np.array(position), np.array(velocity), omega, np.array(acceleration), alpha)

@@ -49,8 +49,8 @@ def test_world_rates_are_the_time_derivatives_of_the_integrated_state():
                             ship.world_rates(wave)))
             ship.step(wave, wave, H_S)
         (p0, r0, v0, w0, _), (_, r1, v1, w1, rates), (p2, r2, v2, w2, _) = samples
-        np.testing.assert_array_equal(rates.velocity_m_s, v1)  # v = R nu1, seed eq. (3)
-        np.testing.assert_array_equal(rates.omega_rad_s, w1)  # omega = R nu2
+        np.testing.assert_allclose(rates.velocity_m_s, v1, rtol=1e-15, atol=1e-15)  # v = R nu1, seed eq. (3)
+        np.testing.assert_allclose(rates.omega_rad_s, w1, rtol=1e-15, atol=1e-15)  # omega = R nu2 (to round-off)
         np.testing.assert_allclose((p2 - p0) / (2 * H_S), v1, rtol=0, atol=1e-7 * np.abs(v1).max())
         s_omega = (r2 - r0) / (2 * H_S) @ r1.T  # dR/dt R^T = S(omega) (Fossen 2011, ch. 2)
         np.testing.assert_allclose([s_omega[2, 1], s_omega[0, 2], s_omega[1, 0]], w1, rtol=0,

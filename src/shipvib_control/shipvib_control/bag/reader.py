@@ -16,6 +16,7 @@ from shipvib_common import contract
 from shipvib_common.multiarray import table_of, vector_of
 from shipvib_common.pose import accel_of, ns_from_stamp, twist_of
 from shipvib_common.rotation import euler_from_quaternion
+from shipvib_control.bag.metadata import custom_data
 from shipvib_control.bag.record import RunRecord
 from shipvib_control.bag.sink import TYPESTORE
 
@@ -59,10 +60,10 @@ def messages(bag: Path) -> dict[str, list]:
     return out
 
 
-def custom_data(bag: Path) -> dict[str, str]:
-    """The bag's ``custom_data`` (rosbag2 metadata, version 9)."""
-    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    return info.get("custom_data") or {}
+def _conditioner_point(parameters: str) -> tuple:
+    """The conditioner's ``point_m`` in the bag's stored parameters (0 0 0 when it has none)."""
+    section = (yaml.safe_load(parameters) or {}).get("signal_conditioner", {}) if parameters else {}
+    return tuple(float(v) for v in section.get("ros__parameters", {}).get("point_m", (0.0, 0.0, 0.0)))
 
 
 def read_run(bag: Path | str) -> RunRecord:
@@ -108,4 +109,5 @@ def read_run(bag: Path | str) -> RunRecord:
         **{name: values[:n] for name, (_, values) in point.items()},
         parameters=params[0].data if params else "",
         sea=sea,
+        point_m=_conditioner_point(params[0].data if params else ""),
     )

@@ -12,6 +12,10 @@ def _no_samples() -> np.ndarray:
     return np.zeros((0, 3))
 
 
+#: Fields of a record that describe the run rather than sample it.
+_NOT_SIGNALS = ("parameters", "sea", "point_m")
+
+
 @dataclasses.dataclass
 class RunRecord:
     """The per-sample signals of a run (N samples; angles roll, pitch, yaw in rad).
@@ -47,6 +51,8 @@ class RunRecord:
         Every node's parameters as the run resolved them (a parameter file) as stored in the bag; "" offline.
     sea : str
         The sea of the run in one line (``SeaConfig.describe``); "" if unknown.
+    point_m : (3,) m
+        The point on board whose motion the conditioner reproduced (``point_m``; 0 0 0: the CG).
     """
 
     t_ns: np.ndarray
@@ -66,6 +72,7 @@ class RunRecord:
     point_alpha_rad_s2: np.ndarray = dataclasses.field(default_factory=_no_samples)
     parameters: str = ""
     sea: str = ""
+    point_m: tuple = (0.0, 0.0, 0.0)  # the conditioner's point on board (body FLU from the CG) [m]
 
     @property
     def t_s(self) -> np.ndarray:
@@ -78,4 +85,4 @@ class RunRecord:
 
     def signals(self) -> dict[str, np.ndarray]:
         """Every per-sample array by name (for comparisons)."""
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name not in ("parameters", "sea")}
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name not in _NOT_SIGNALS}

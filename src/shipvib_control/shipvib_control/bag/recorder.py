@@ -1,6 +1,7 @@
 """Node ``recorder``: every shipvib topic, unchanged, into a rosbag2 MCAP bag.
 
-Subscribes raw (serialized) to the seven contract topics and the run's set-up topics,
+Subscribes raw (serialized) to the topics the run's nodes publish (``record_topics``, which the
+launcher derives from the graph manifest; default: every topic of the contract),
 writes them through :class:`BagSink`, and stores the run's parameters in the bag: every
 parameter of every node as resolved from the run's parameter files (a complete parameter file,
 in metadata ``custom_data["shipvib.parameters"]`` and on the latched topic

@@ -45,6 +45,7 @@ class TrackingStats:
     legs_outside_stroke_samples: int  # samples whose simulated leg lengths leave [l_min, l_max]
     leg_overshoot_max_m: float  # largest distance of a simulated leg length outside the stroke
     sea: str = ""  # the sea of the run in one line, when the record knows it
+    point_m: tuple = (0.0, 0.0, 0.0)  # the point on board whose motion was reproduced (body FLU from the CG) [m]
 
     def within_seed_bounds(self) -> bool:
         """Whether both maxima are under the seed's 5 cm and 1 deg."""
@@ -69,6 +70,7 @@ def tracking_stats(record: RunRecord, settle_s: float = 30.0) -> TrackingStats:
     overshoot = np.maximum(geometry.min_leg_length_m - lengths, lengths - geometry.max_leg_length_m).max(axis=1)
     return TrackingStats(
         sea=record.sea,
+        point_m=tuple(record.point_m),
         settle_s=settle_s,
         samples=int(keep.sum()),
         duration_s=float(record.t_s[-1]),
@@ -123,6 +125,8 @@ def format_summary(stats: TrackingStats) -> str:
     verdict = "within" if stats.within_seed_bounds() else "OUTSIDE"
     return "\n".join(
         ([f"sea: {stats.sea}"] if stats.sea else [])
+        + ([f"point on board: x {stats.point_m[0]:g} y {stats.point_m[1]:g} z {stats.point_m[2]:g} m from the CG "
+            "(body FLU): the platform reproduces its motion"] if any(stats.point_m) else [])
         + [
             f"samples after settling ({stats.settle_s:g} s of {stats.duration_s:g} s): {stats.samples}",
             f"ship CG: heave range {stats.ship_heave_range_m:.2f} m, max |roll| "

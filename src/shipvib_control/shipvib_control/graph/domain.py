@@ -1,4 +1,4 @@
-"""Pick a ROS domain that no participant on this host is using.
+"""Pick a ROS domain that no participant on this host is using, and the environment of a run's nodes.
 
 A DDS participant in domain d binds UDP ports in [7400 + 250 d, 7400 + 250 (d + 1)) (the
 RTPS well-known port mapping, PB = 7400, DG = 250; OMG DDSI-RTPS 2.2, 9.6.1.1). A domain
@@ -7,8 +7,15 @@ with no bound port there has nobody in it, so a test run cannot meet a stray nod
 
 from __future__ import annotations
 
+import os
+
+from shipvib_common.errors import ConfigError
+
 RTPS_PORT_BASE = 7400
 RTPS_DOMAIN_GAIN = 250
+#: Domains the launcher picks from when ROS_DOMAIN_ID is not set (the tests use 1..150 in three ranges).
+DOMAIN_RANGE = (1, 100)
+MAX_DOMAIN_ID = 232  # highest domain whose RTPS ports fit in 16 bits (DDSI-RTPS 9.6.1.1, PB 7400, DG 250)
 
 
 def bound_udp_ports() -> set[int]:
@@ -38,3 +45,17 @@ def free_domain(first: int, count: int, start: int) -> int:
     ports = bound_udp_ports()
     candidates = [first + (start + i) % count for i in range(count)]
     return next((d for d in candidates if not domain_in_use(d, ports)), candidates[0])
+
+
+def domain_environment(env: dict[str, str]) -> dict[str, str]:
+    """The nodes' environment: the caller's ROS_DOMAIN_ID (checked) or a free one, localhost discovery."""
+    env = dict(env)
+    given = env.get("ROS_DOMAIN_ID", "")
+    if given:
+        if not (given.isascii() and given.isdigit()) or int(given) > MAX_DOMAIN_ID:
+            raise ConfigError(f"ROS_DOMAIN_ID must be a whole number in [0, {MAX_DOMAIN_ID}], got {given!r}")
+    else:
+        first, last = DOMAIN_RANGE
+        env["ROS_DOMAIN_ID"] = str(free_domain(first, last - first + 1, os.getpid()))
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    return env

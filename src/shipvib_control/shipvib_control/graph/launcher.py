@@ -46,7 +46,7 @@ from shipvib_common.schema import Spec, specs
 from shipvib_control.bag.metadata import custom_data
 from shipvib_control.bag.playback import Playback
 from shipvib_control.graph.configuration import check_param_files, config_of
-from shipvib_control.graph.domain import free_domain
+from shipvib_control.graph.domain import domain_environment
 from shipvib_control.graph.supervisor import Supervisor
 from shipvib_control.motion.record import ANGLE_UNITS, CONVENTIONS, DEFAULT_ANGLES, DEFAULT_CONVENTION
 from shipvib_waves.config import SeaConfig
@@ -55,9 +55,6 @@ PROG = "shipvib-run"
 #: Exit statuses: the run is over and the bag complete; a node failed or the bag lost samples; an
 #: option or parameter was refused before any node started; stopped by a signal.
 EXIT_OK, EXIT_FAILED, EXIT_REFUSED, EXIT_INTERRUPTED = 0, 1, 2, 130
-#: Domains the launcher picks from when ROS_DOMAIN_ID is not set (the tests use 1..150 in three ranges).
-DOMAIN_RANGE = (1, 100)
-MAX_DOMAIN_ID = 232  # highest domain whose RTPS ports fit in 16 bits (DDSI-RTPS 9.6.1.1, PB 7400, DG 250)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -166,20 +163,6 @@ def find_workspace(given: Path | None) -> Path:
         if (parent / "ros2_ws" / "params" / "graph.yaml").is_file():
             return (parent / "ros2_ws").resolve()
     raise ConfigError(f"no ros2_ws/params/graph.yaml in {Path.cwd()} or above: pass --workspace")
-
-
-def domain_environment(env: dict[str, str]) -> dict[str, str]:
-    """The nodes' environment: the caller's ROS_DOMAIN_ID (checked) or a free one, localhost discovery."""
-    env = dict(env)
-    given = env.get("ROS_DOMAIN_ID", "")
-    if given:
-        if not (given.isascii() and given.isdigit()) or int(given) > MAX_DOMAIN_ID:
-            raise ConfigError(f"ROS_DOMAIN_ID must be a whole number in [0, {MAX_DOMAIN_ID}], got {given!r}")
-    else:
-        first, last = DOMAIN_RANGE
-        env["ROS_DOMAIN_ID"] = str(free_domain(first, last - first + 1, os.getpid()))
-    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    return env
 
 
 def parse_args(argv: list[str] | None, graph: tuple[NodeSpec, ...] = GRAPH) -> argparse.Namespace:

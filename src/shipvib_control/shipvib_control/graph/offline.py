@@ -82,6 +82,7 @@ def run_offline(config: GraphConfig) -> RunRecord:
         leg_state=np.empty((n, 3, 6)),
         **{f"point_{name}": np.empty((n, 3)) for name in PointMotion._fields},
         sea=config.sea.describe(),
+        point_m=config.conditioner.point_m,
     )
     for k in range(n):
         t_ns = int(rec.t_ns[k])
