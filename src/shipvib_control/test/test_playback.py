@@ -36,7 +36,7 @@ def test_topics_exclude_remap_offset_and_duration(bag):
                     duration_s=0.2)
     messages = list(play.messages())
     assert {m.topic for m in messages} == {"/mru/pose"}
-    assert [m.t_ns for m in messages] == [k * PERIOD_NS for k in range(10, 30)]  # [0.1, 0.3) s
+    assert [m.t_ns for m in messages] == [k * PERIOD_NS for k in range(10, 31)]  # [0.1, 0.3] s, both ends
     assert {m.topic for m in Playback(bag, exclude=(contract.CLOCK,)).messages()} == {contract.SHIP_POSE}
 
 

@@ -2,7 +2,8 @@
 
 A :class:`Playback` opens a rosbag2 bag with rosbags and streams the selected topics in bag-time
 order as serialized messages, unchanged (the bytes the original publishers wrote), under their
-remapped names, within ``[start_offset, start_offset + duration)`` of the bag's first message.
+remapped names, within ``[start_offset, start_offset + duration]`` of the bag's first message
+(both ends, as the samples of a run).
 For a lockstep replay the stream is cut into samples: a sample ends with a message of the pace
 topic (``/ship/pose``), and a lockstep player releases samples one window at a time.
 
@@ -103,7 +104,8 @@ class Playback:
         self.remaps = parse_remaps(remaps)
         self.pace_topic = pace_topic
         self.from_ns = self.start_ns + round(start_offset_s * NS_PER_S)
-        self.to_ns = self.end_ns + 1 if duration_s == 0.0 else self.from_ns + round(duration_s * NS_PER_S)
+        # both ends, as a run's samples: [S, S + D]
+        self.to_ns = self.end_ns + 1 if duration_s == 0.0 else self.from_ns + round(duration_s * NS_PER_S) + 1
         if self.from_ns > self.end_ns:
             raise ConfigError(f"start offset {start_offset_s:g} s is beyond the bag's "
                               f"{(self.end_ns - self.start_ns) / NS_PER_S:g} s")
