@@ -28,7 +28,7 @@ RUN_ARGS  = --case $(CASE) $(if $(LEVEL),--level $(LEVEL)) $(if $(HS),--hs $(HS)
 REPLAY_ARGS = --replay $(BAG) $(if $(DURATION),--duration $(DURATION)) $(foreach f,$(PARAMS),--params $(f)) \
               $(if $(POINT),--point "$(POINT)")
 
-.PHONY: run replay test build bench docs venv clean
+.PHONY: run replay no-bag test build bench docs venv clean
 
 venv: $(STAMP)
 
@@ -49,9 +49,11 @@ build: $(STAMP)
 run: build
 	./ros2_ws/run_graph.sh $(RUN_ARGS) --report
 
-replay: build
-	@test -n "$(BAG)" || { echo "make replay needs BAG=<bag directory>"; exit 2; }
+replay: $(if $(BAG),build,no-bag)
 	./ros2_ws/run_graph.sh $(REPLAY_ARGS) --report
+
+no-bag:
+	@echo "make replay needs BAG=<bag directory>"; exit 2
 
 test: build
 	$(PY) -m ruff check .

@@ -47,7 +47,9 @@ def test_a_wall_paced_play_publishes_every_message_in_order_at_the_rate(bag):
         start = time.monotonic()
         executor.spin_until_future_complete(player.done, timeout_sec=30.0)
         wall_s = time.monotonic() - start
-        executor.spin_once(timeout_sec=0.5)
+        deadline = time.monotonic() + 10.0
+        while len(stamps) < 50 and time.monotonic() < deadline:  # the last messages still on their way
+            executor.spin_once(timeout_sec=0.1)
         assert player.done.done()
         assert stamps == [k * 10_000_000 for k in range(50)]
         assert wall_s >= 0.49 / 2.0  # 0.49 s of bag at twice the recorded speed cannot take less
@@ -63,12 +65,14 @@ def test_a_wall_paced_play_publishes_every_message_in_order_at_the_rate(bag):
     (["{bag}", "--remap", "/ship/pose=/x"], "remap must be OLD:=NEW"),
     (["{bag}", "--start-offset", "-1"], "start_offset_s must be in [0, 1e+09] s"),
     (["{bag}", "--lockstep", "--loop"], "loop must be false with lockstep"),
+    (["{bag}", "--rate", "abc"], "argument --rate: invalid float value: 'abc'"),
 ])
 def test_bad_input_is_one_line_and_exit_2(bag, tmp_path, args, message):
     argv = [a.format(bag=bag, tmp=tmp_path) for a in args]
     result = subprocess.run([str(PLAY), *argv], capture_output=True, text=True, timeout=60)
     assert result.returncode == 2, result.stderr
     assert message in result.stderr and "Traceback" not in result.stderr, result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1, result.stderr
 
 
 def test_ctrl_c_stops_a_looping_play_with_130(bag):

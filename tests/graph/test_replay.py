@@ -63,4 +63,5 @@ def test_a_replay_with_other_conditioner_parameters_conditions_the_same_ship_dif
                                  graph=REPLAY_GRAPH)
     assert state["done"]
     assert raw(replayed, (contract.SHIP_POSE,)) == raw(bag, (contract.SHIP_POSE,))
-    assert raw(replayed, (contract.PLATFORM_REFERENCE,)) != raw(bag, (contract.PLATFORM_REFERENCE,))
+    got, expected = raw(replayed, (contract.PLATFORM_REFERENCE,)), raw(bag, (contract.PLATFORM_REFERENCE,))
+    assert len(got[contract.PLATFORM_REFERENCE]) == N and got != expected

@@ -75,3 +75,30 @@ def test_a_directory_that_is_not_a_bag_is_refused(tmp_path):
     with pytest.raises(ConfigError, match="is not a rosbag2 bag"):
         Playback(tmp_path)
     assert parse_remaps(("/a:=/b",)) == {"/a": "/b"}
+
+
+def test_messages_after_the_last_pace_message_go_with_the_last_sample(tmp_path):
+    # a bag of the graph's own: per sample /ship/pose then /platform/pose at the same time; played in lockstep
+    # with both, the last sample must carry the last /platform/pose too (as many samples as poses)
+    from pose_bag import pose_message
+
+    from shipvib_common import contract as c
+    from shipvib_control.bag.sink import BagSink, bag_qos
+
+    qos = bag_qos(100, reliable=True, transient_local=True)
+    sink = BagSink(tmp_path / "bag", {c.SHIP_POSE: qos, c.PLATFORM_POSE: qos})
+    for k in range(3):
+        sink.write(c.SHIP_POSE, pose_message(k * PERIOD_NS, 0.0, 0.0))
+        sink.write(c.PLATFORM_POSE, pose_message(k * PERIOD_NS, 1.6, 0.0))
+    sink.close()
+    samples = list(Playback(tmp_path / "bag").samples())
+    assert [[m.topic for m in s] for s in samples] == [
+        [c.SHIP_POSE], [c.PLATFORM_POSE, c.SHIP_POSE], [c.PLATFORM_POSE, c.SHIP_POSE, c.PLATFORM_POSE]]
+
+
+def test_an_empty_bag_is_refused_as_such(tmp_path):
+    from shipvib_control.bag.sink import BagSink, bag_qos
+
+    BagSink(tmp_path / "bag", {contract.SHIP_POSE: bag_qos(100, True, True)}).close()
+    with pytest.raises(ConfigError, match="holds no messages"):
+        Playback(tmp_path / "bag")

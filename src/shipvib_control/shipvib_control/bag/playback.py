@@ -16,6 +16,7 @@ duration plus one sample period), so stamps keep increasing.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import struct
 from collections.abc import Iterator
 from pathlib import Path
@@ -86,6 +87,8 @@ class Playback:
             raise ConfigError(f"bag: {self.bag} is not a rosbag2 bag (no metadata.yaml)")
         try:
             with Reader(self.bag) as reader:
+                if reader.message_count == 0:
+                    raise ConfigError(f"bag: {self.bag} holds no messages")
                 connections = list(reader.connections)
                 self.start_ns, self.end_ns = reader.start_time, reader.end_time - 1  # rosbags: last time + 1
         except (ReaderError, OSError, KeyError, ValueError) as err:
@@ -129,6 +132,7 @@ class Playback:
         with Reader(self.bag) as reader:
             return sum(1 for _ in reader.messages(conns, start=self.from_ns, stop=self.to_ns))
 
+    @functools.cache  # noqa: B019 (one Playback per player: the cache lives as long as the bag is played)
     def sample_rate_hz(self) -> float:
         """The rate of the pace topic [Hz], from its first two messages' stamps."""
         conns = [c for c in self.connections if c.topic == self.pace_topic]
@@ -152,7 +156,7 @@ class Playback:
                     yield Message(self.out_topic(contract.CLOCK), CLOCK_TYPE, t_ns + shift_ns, clock_message(stamp))
                 yield Message(self.out_topic(conn.topic), conn.msgtype, t_ns + shift_ns, data)
 
-    @property
+    @functools.cached_property
     def span_ns(self) -> int:
         """Bag time one pass covers [ns]: from its first message to its last, plus one sample period.
 
@@ -165,13 +169,19 @@ class Playback:
         return min(self.to_ns - 1, self.end_ns) - self.from_ns + period_ns
 
     def samples(self) -> Iterator[list[Message]]:
-        """The pass cut into samples, each ending with a message of the pace topic (lockstep)."""
+        """The pass cut into samples, each ending with a message of the pace topic (lockstep).
+
+        Messages after the last pace message go with the last sample, so there are exactly as many
+        samples as pace messages.
+        """
         pace = self.out_topic(self.pace_topic)
+        done: list[Message] | None = None  # the last complete sample, held until the next one is
         sample: list[Message] = []
         for message in self.messages():
             sample.append(message)
             if message.topic == pace:
-                yield sample
-                sample = []
-        if sample:  # messages after the last pace message go with it
-            yield sample
+                if done is not None:
+                    yield done
+                done, sample = sample, []
+        if done is not None:
+            yield done + sample

@@ -23,7 +23,6 @@ simulated time played, the total and the rate.
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import importlib
 import sys
@@ -40,6 +39,7 @@ from rclpy.utilities import remove_ros_args
 from std_msgs.msg import Bool, UInt64
 
 from shipvib_common import contract
+from shipvib_common.cli import OneLineParser
 from shipvib_common.errors import ConfigError
 from shipvib_common.manifest import node_name
 from shipvib_common.node_main import run_node
@@ -48,8 +48,11 @@ from shipvib_common.pose import ns_from_stamp
 from shipvib_common.qos import DATA_QOS, LATCHED_QOS
 from shipvib_common.schema import Config, param
 from shipvib_control.bag.playback import NS_PER_S, Message, Playback
+from shipvib_control.bag.sink import stamp_ns_of_cdr
 from shipvib_waves.timing import Pacer
 
+#: What a lockstep play listens to: the graph's answer and the recorder's progress.
+LOCKSTEP_INPUTS = (contract.PLATFORM_POSE, contract.RECORDER_READY, contract.RECORDED)
 #: How often the rate-paced player looks at the wall clock [s], and how often progress is shown [s].
 TICK_S = 0.002
 PROGRESS_S = 0.5
@@ -72,7 +75,7 @@ class PlayerConfig(Config):
     start_offset_s: float = param(0.0, "start this far into the bag [s]", "s", low=0.0, high=1e9)
     duration_s: float = param(0.0, "play this much of the bag [s] (0: to the end)", "s", low=0.0, high=1e9)
     loop: bool = param(False, "play again and again, stamps offset so they keep increasing (not with lockstep)")
-    wait_for_subscribers: bool = param(False, "start once every played topic has a subscriber")
+    wait_for_subscribers: bool = param(False, "wall-paced play: start once every played topic has a subscriber")
     linger: bool = param(False, "keep running after the last message (latched topics stay available) until "
                          "stopped; set by the launcher")
 
@@ -85,9 +88,13 @@ class PlayerConfig(Config):
 
 
 def message_class(msgtype: str) -> type:
-    """The rclpy message class of ``pkg/msg/Type``."""
+    """The rclpy message class of ``pkg/msg/Type``; ConfigError if no such message package is installed."""
     package, _, name = msgtype.partition("/msg/")
-    return getattr(importlib.import_module(f"{package}.msg"), name)
+    try:
+        return getattr(importlib.import_module(f"{package}.msg"), name)
+    except (ImportError, AttributeError):
+        raise ConfigError(f"bag: its type {msgtype} has no message package installed here; leave its topic out "
+                          "with --exclude") from None
 
 
 def qos_of(profiles: list) -> QoSProfile:
@@ -95,8 +102,10 @@ def qos_of(profiles: list) -> QoSProfile:
     if not profiles:
         return DATA_QOS
     p = profiles[0]
-    return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST, depth=max(int(p.depth), 1),
+    keep_all = p.history.name == "KEEP_ALL"
+    return QoSProfile(  # depth 0 is what rosbag2 records for a publisher it only discovered: the data depth then
+        history=HistoryPolicy.KEEP_ALL if keep_all else HistoryPolicy.KEEP_LAST,
+        depth=int(p.depth) if p.depth > 0 else DATA_QOS.depth,
         reliability=ReliabilityPolicy.RELIABLE if p.reliability.name == "RELIABLE" else ReliabilityPolicy.BEST_EFFORT,
         durability=(DurabilityPolicy.TRANSIENT_LOCAL if p.durability.name == "TRANSIENT_LOCAL"
                     else DurabilityPolicy.VOLATILE),
@@ -123,6 +132,10 @@ class Player(Node):
         if cfg.lockstep:
             if self.n_samples == 0:
                 raise ConfigError(f"lockstep needs {self.playback.pace_topic} in the played topics")
+            echo = sorted(set(self.pubs) & set(LOCKSTEP_INPUTS))
+            if echo:
+                raise ConfigError(f"topics: a lockstep play paces itself on {', '.join(LOCKSTEP_INPUTS)}: it cannot "
+                                  f"also play {echo[0]} (leave it out with --exclude)")
             self.recorder_ready = not cfg.wait_for_recorder
             self.complete_pub = self.create_publisher(UInt64, contract.RUN_COMPLETE, LATCHED_QOS)
             self.create_subscription(PoseStamped, contract.PLATFORM_POSE, self.on_platform_pose, DATA_QOS)
@@ -169,8 +182,8 @@ class Player(Node):
             return
         for _ in range(self.pacer.due()):
             for message in next(self.samples):
-                if message.topic == self.playback.out_topic(self.playback.pace_topic):
-                    self.sample_of_stamp[message.t_ns] = self.pacer.published
+                if message.topic == self.playback.out_topic(self.playback.pace_topic):  # by header stamp, as the
+                    self.sample_of_stamp[stamp_ns_of_cdr(message.data)] = self.pacer.published  # poses come back
                 self.pubs[message.topic].publish(message.data)
             self.pacer.published += 1
             self.show_progress(self.pacer.published, self.n_samples)
@@ -181,9 +194,10 @@ class Player(Node):
             return
         self.complete_pub.publish(UInt64(data=self.n_samples))
         wall_s = time.monotonic() - self.wall_start
-        sim_s = self.playback.span_ns / NS_PER_S
+        sim_s = (self.n_samples - 1) / self.playback.sample_rate_hz()  # first to last sample
         self.get_logger().info(f"replay complete: {self.n_samples} samples, {sim_s:g} s of the bag in {wall_s:.2f} s "
                                f"wall ({sim_s / max(wall_s, 1e-9):.1f}x real time)")
+        self.samples.close()  # the bag's reader
         if not self.config.linger:
             self.done.set_result(True)
 
@@ -232,7 +246,7 @@ class Player(Node):
 
 def parse_args(argv: list[str]) -> list[tuple[str, object]]:
     """The command line as (parameter, value) overrides of :class:`PlayerConfig` (ROS arguments removed)."""
-    parser = argparse.ArgumentParser(prog="shipvib-play", description=__doc__.splitlines()[0].split(": ", 1)[1])
+    parser = OneLineParser(prog="shipvib-play", description=__doc__.splitlines()[0].split(": ", 1)[1])
     parser.add_argument("bag", nargs="?", help="the bag to play (rosbag2 directory)")
     parser.add_argument("--topics", nargs="+", default=None, metavar="T", help="topics to play (default: all)")
     parser.add_argument("--exclude", nargs="+", default=None, metavar="T", help="topics not to play")

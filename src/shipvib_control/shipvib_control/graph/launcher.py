@@ -78,7 +78,7 @@ OPTIONS: tuple[Option, ...] = (
     Option("--spectrum", "spectrum", "wave spectrum", "SPECTRUM"),
     Option("--spreading", "spreading", "directional spreading: long-crested (one direction) or short-crested",
            "SPREADING"),
-    Option("--duration", "duration_s", "simulated duration [s]", "DURATION"),
+    Option("--duration", "duration_s", "simulated duration [s] (a replay: how much of the bag)", "DURATION"),
     Option("--seed", "seed", "seed of the random wave phases", "SEED"),
     Option("--mode", "mode", "lockstep (sim time, lossless) or realtime (wall-paced)", "MODE"),
     Option("--point", "point_m", "point on board whose motion the platform reproduces: 'X Y Z' [m] in the ship "
@@ -337,7 +337,7 @@ def _replay_sources(args: argparse.Namespace, graph: tuple[NodeSpec, ...]) -> So
     rate = playback.sample_rate_hz()
     for node in graph:
         if "sample_rate_hz" in {f for c in node.config_classes() for f in specs(c)}:
-            sections.setdefault(node.name, {})["sample_rate_hz"] = rate
+            sections.setdefault(node.name, {}).setdefault("sample_rate_hz", rate)  # the stored one wins
     player = {"source_bag": str(source), "topics": [contract.SHIP_POSE], "clock": True, "lockstep": True,
               "wait_for_recorder": True, "linger": True}
     sections[PLAYER.name] = {**sections.get(PLAYER.name, {}), **player}
