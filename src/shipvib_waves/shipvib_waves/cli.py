@@ -19,6 +19,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from shipvib_common.cli import InputError, OneLineParser, run_cli
 from shipvib_common.schema import specs
 from shipvib_common.validation import check_range
 from shipvib_waves.config import SeaConfig
@@ -40,15 +41,6 @@ _FLAG_OF = {
 }
 
 
-class InputError(Exception):
-    """Bad command-line input: reported on one line, exit status 2."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line, no usage dump
-        raise InputError(message)
-
-
 def _sea_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--spectrum", default="bretschneider", help=f"one of {', '.join(SPECTRUM_NAMES)}")
     p.add_argument("--hs", type=float, default=0.0, help="significant wave height Hs [m]")
@@ -61,8 +53,8 @@ def _sea_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog=PROG, description=__doc__.split("\n", 1)[0])
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser = OneLineParser(prog=PROG, description=__doc__.split("\n", 1)[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     sp = sub.add_parser("spectrum", help="write omega,S of a spectrum")
     _sea_arguments(sp)
     sp.add_argument("--n-points", type=int, default=1000, help="number of frequencies (2..1e6)")
@@ -142,18 +134,15 @@ def _run_series(args: argparse.Namespace) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; return the exit status (0 ok, 2 bad input)."""
-    try:
+
+    def run() -> None:
         args = _parser().parse_args(argv)
         if args.command == "spectrum":
             _run_spectrum(args)
         else:
             _run_series(args)
-    except InputError as err:
-        print(f"{PROG}: error: {err}", file=sys.stderr)
-        return 2
-    except SystemExit as done:  # --help
-        return int(done.code or 0)
-    return 0
+
+    return run_cli(PROG, run)
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@ from rclpy.utilities import remove_ros_args
 from std_msgs.msg import Bool, UInt64
 
 from shipvib_common import contract
-from shipvib_common.cli import OneLineParser
+from shipvib_common.cli import InputError, OneLineParser
 from shipvib_common.errors import ConfigError
 from shipvib_common.manifest import node_name
 from shipvib_common.node_main import run_node
@@ -270,7 +270,11 @@ def main(args: list[str] | None = None) -> int:
     argv = sys.argv if args is None else ["shipvib-play", *args]
     from rclpy.parameter import Parameter
 
-    overrides = [Parameter(name, value=value) for name, value in parse_args(remove_ros_args(argv)[1:])]
+    try:
+        overrides = [Parameter(name, value=value) for name, value in parse_args(remove_ros_args(argv)[1:])]
+    except InputError as err:
+        print(f"shipvib-play: error: {err}", file=sys.stderr)
+        return 2
     return run_node(lambda **kw: Player(parameter_overrides=overrides, **kw), argv)
 
 

@@ -23,6 +23,7 @@ from pathlib import Path
 from rosbags.rosbag2 import WriterError
 
 from shipvib_common import contract
+from shipvib_common.cli import InputError, OneLineParser, run_cli
 from shipvib_common.errors import ConfigError
 from shipvib_common.rotation import quaternion_from_euler
 from shipvib_common.schema import specs
@@ -71,18 +72,9 @@ _Point = _TYPES["geometry_msgs/msg/Point"]
 _Quaternion = _TYPES["geometry_msgs/msg/Quaternion"]
 
 
-class InputError(Exception):
-    """Bad command-line input or an unreadable or unwritable file: reported on one line, exit status 2."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line, no usage dump
-        raise InputError(message)
-
-
 def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog=PROG, description=__doc__.split("\n", 1)[0])
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser = OneLineParser(prog=PROG, description=__doc__.split("\n", 1)[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     im = sub.add_parser("import", help="import a motion record (CSV) into a bag with /clock and /ship/pose")
     im.add_argument("csv", metavar="CSV", help="the record: time [s] and the six motions, comma-separated")
     im.add_argument("--out", required=True, metavar="BAG", help="bag directory to create (must not exist)")
@@ -216,15 +208,7 @@ def run_import(args: argparse.Namespace) -> ImportedMotion:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; return the exit status (0 ok, 2 bad input)."""
-    try:
-        args = _parser().parse_args(argv)
-        run_import(args)
-    except InputError as err:
-        print(f"{PROG}: error: {err}", file=sys.stderr)
-        return 2
-    except SystemExit as done:  # --help
-        return int(done.code or 0)
-    return 0
+    return run_cli(PROG, lambda: run_import(_parser().parse_args(argv)))
 
 
 if __name__ == "__main__":
