@@ -18,7 +18,7 @@ ship_motion:
     length_m: 137.0              # seed sec. 3.2
     beam_m: 15.0
     height_m: 16.0
-    mass_kg: 2.5e6               # design.md errata: "D = 25e5 N" read as 2.5e6 kg
+    mass_kg: 2.5e6               # an erratum of the seed (docs/models.md): "D = 25e5 N" read as 2.5e6 kg
     kg_m: 2.5                    # seed "Zg": CG height above the keel
     nx: 28                       # waterplane sample grid along the length
     ny: 5                        # ... and across the beam

@@ -14,7 +14,7 @@ import pytest
 from shipvib_ship.config import ShipConfig
 from shipvib_ship.hull import BoxHull
 
-# Seed section 3.2 ship, mass read as 2.5e6 kg (design.md errata), KG = 2.5 m.
+# Seed section 3.2 ship, mass read as 2.5e6 kg (an erratum of the seed, docs/models.md), KG = 2.5 m.
 L, B, H, M, KG, RHO, G = 137.0, 15.0, 16.0, 2.5e6, 2.5, 1025.0, 9.80665  # standard gravity (CGPM 1901)
 
 

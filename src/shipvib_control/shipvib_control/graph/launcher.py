@@ -175,8 +175,8 @@ def parse_args(argv: list[str] | None, graph: tuple[NodeSpec, ...] = GRAPH) -> a
     known = declared_specs(graph)
     for option in OPTIONS:
         spec = known[option.parameter]
-        allowed = "" if option.unit else f"; {spec.allowed}"
-        parser.add_argument(option.flag, metavar="VALUE", help=f"{option.help} -> {option.parameter}{allowed}")
+        parser.add_argument(option.flag, metavar="VALUE",
+                            help=f"{option.help} -> {option.parameter}, which allows {spec.allowed}")
     parser.add_argument("--params", action="append", default=[], type=Path, metavar="FILE",
                         help="an extra ROS 2 parameter file (repeatable), applied after the case")
     parser.add_argument("--replay", type=Path, metavar="BAG",
