@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 import pytest
-from harness import ROOT
+from harness import ROOT, raw_messages
 from rosbags.rosbag2 import Reader
 
 from shipvib_common import contract
@@ -230,16 +230,7 @@ def test_make_replay_re_drives_the_platform_from_a_run_bit_for_bit(built, tmp_pa
     assert "sea: replay of source: bretschneider, Hs 5 m, Tp 22.5 s, heading 90 deg" in result.stdout
     topics = (contract.PLATFORM_REFERENCE, contract.LEG_SETPOINTS, contract.PLATFORM_POSE, contract.LEG_STATE,
               contract.SHIP_POSE, contract.CLOCK)
-
-    def raw(bag):
-        with Reader(bag) as reader:
-            conns = [c for c in reader.connections if c.topic in topics]
-            out = {t: [] for t in topics}
-            for conn, t_ns, data in reader.messages(conns):
-                out[conn.topic].append((t_ns, bytes(data)))
-            return out
-
-    expected, got = raw(source), raw(replayed)
+    expected, got = raw_messages(source, topics), raw_messages(replayed, topics)
     for topic in topics:
         assert len(expected[topic]) == 201 and got[topic] == expected[topic], topic
 

@@ -1,7 +1,7 @@
 """Replaying a run's /ship/pose re-drives the platform to the same samples, bit for bit."""
 
 import pytest
-from harness import PARAMS, run_graph_in_process, write_overrides
+from harness import PARAMS, raw_messages, run_graph_in_process, write_overrides
 from rosbags.rosbag2 import Reader
 
 from shipvib_common import contract
@@ -13,15 +13,6 @@ pytestmark = pytest.mark.integration
 
 PLATFORM = (contract.PLATFORM_REFERENCE, contract.LEG_SETPOINTS, contract.PLATFORM_POSE, contract.LEG_STATE)
 N = 401  # 4 s at 100 Hz, both ends
-
-
-def raw(bag, topics) -> dict[str, list[tuple[int, bytes]]]:
-    """Bag time and CDR bytes of every message of each topic."""
-    out = {t: [] for t in topics}
-    with Reader(bag) as reader:
-        for conn, t_ns, data in reader.messages([c for c in reader.connections if c.topic in out]):
-            out[conn.topic].append((t_ns, bytes(data)))
-    return out
 
 
 @pytest.fixture(scope="module")
@@ -46,8 +37,8 @@ def test_a_lockstep_replay_of_the_ship_pose_reproduces_every_platform_sample(sou
     replayed = tmp_path / "replay"
     state = run_graph_in_process([*files, player_file(tmp_path / "p.yaml", bag)], replayed, graph=REPLAY_GRAPH)
     assert state["done"] and state["nodes"] == [n.name for n in REPLAY_GRAPH]
-    expected = raw(bag, (*PLATFORM, contract.SHIP_POSE, contract.CLOCK))
-    got = raw(replayed, (*PLATFORM, contract.SHIP_POSE, contract.CLOCK))
+    expected = raw_messages(bag, (*PLATFORM, contract.SHIP_POSE, contract.CLOCK))
+    got = raw_messages(replayed, (*PLATFORM, contract.SHIP_POSE, contract.CLOCK))
     for topic in expected:
         assert len(got[topic]) == len(expected[topic]) == N, topic
         assert got[topic] == expected[topic], topic  # same bytes at the same bag times
@@ -62,6 +53,7 @@ def test_a_replay_with_other_conditioner_parameters_conditions_the_same_ship_dif
     state = run_graph_in_process([*files, other, player_file(tmp_path / "p.yaml", bag)], replayed,
                                  graph=REPLAY_GRAPH)
     assert state["done"]
-    assert raw(replayed, (contract.SHIP_POSE,)) == raw(bag, (contract.SHIP_POSE,))
-    got, expected = raw(replayed, (contract.PLATFORM_REFERENCE,)), raw(bag, (contract.PLATFORM_REFERENCE,))
+    assert raw_messages(replayed, (contract.SHIP_POSE,)) == raw_messages(bag, (contract.SHIP_POSE,))
+    reference = (contract.PLATFORM_REFERENCE,)
+    got, expected = raw_messages(replayed, reference), raw_messages(bag, reference)
     assert len(got[contract.PLATFORM_REFERENCE]) == N and got != expected

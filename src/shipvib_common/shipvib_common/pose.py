@@ -14,9 +14,8 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import AccelStamped, PoseStamped, TwistStamped
 from numpy.typing import ArrayLike
 
+from shipvib_common.constants import NS_PER_S
 from shipvib_common.rotation import euler_from_quaternion, quaternion_from_euler
-
-NS_PER_S = 1_000_000_000
 
 M = TypeVar("M")
 

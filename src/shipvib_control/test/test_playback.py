@@ -10,8 +10,8 @@ from pose_bag import write_pose_bag  # noqa: E402
 
 from shipvib_common import contract  # noqa: E402
 from shipvib_common.errors import ConfigError  # noqa: E402
+from shipvib_control.bag.cdr import stamp_ns_of_cdr  # noqa: E402
 from shipvib_control.bag.playback import Playback, parse_remaps  # noqa: E402
-from shipvib_control.bag.sink import stamp_ns_of_cdr  # noqa: E402
 
 PERIOD_NS = 10_000_000
 

@@ -17,32 +17,15 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import struct
 from collections.abc import Iterator
 from pathlib import Path
 
 from rosbags.rosbag2 import Reader, ReaderError
 
 from shipvib_common import contract
+from shipvib_common.constants import NS_PER_S
 from shipvib_common.errors import ConfigError
-from shipvib_control.bag.sink import STAMPED_TYPES, TYPESTORE, stamp_ns_of_cdr
-
-NS_PER_S = 1_000_000_000
-_STAMP = struct.Struct("<iI")
-CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
-
-
-def with_stamp(data: bytes, t_ns: int) -> bytes:
-    """A little-endian CDR message whose first field is a Time, with that Time set to ``t_ns``."""
-    out = bytearray(data)
-    _STAMP.pack_into(out, 4, t_ns // NS_PER_S, t_ns % NS_PER_S)
-    return bytes(out)
-
-
-def clock_message(t_ns: int) -> bytes:
-    """A serialized rosgraph_msgs/Clock at ``t_ns``."""
-    time = TYPESTORE.types["builtin_interfaces/msg/Time"](sec=t_ns // NS_PER_S, nanosec=t_ns % NS_PER_S)
-    return bytes(TYPESTORE.serialize_cdr(TYPESTORE.types[CLOCK_TYPE](clock=time), CLOCK_TYPE))
+from shipvib_control.bag.cdr import CLOCK_TYPE, STAMPED_TYPES, clock_message, stamp_ns_of_cdr, with_stamp
 
 
 def parse_remaps(remaps: tuple[str, ...]) -> dict[str, str]:

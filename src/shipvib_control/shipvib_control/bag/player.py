@@ -40,6 +40,7 @@ from std_msgs.msg import Bool, UInt64
 
 from shipvib_common import contract
 from shipvib_common.cli import InputError, OneLineParser
+from shipvib_common.constants import NS_PER_S
 from shipvib_common.errors import ConfigError
 from shipvib_common.manifest import node_name
 from shipvib_common.node_main import run_node
@@ -47,8 +48,8 @@ from shipvib_common.parameters import declare_config
 from shipvib_common.pose import ns_from_stamp
 from shipvib_common.qos import DATA_QOS, LATCHED_QOS
 from shipvib_common.schema import Config, param
-from shipvib_control.bag.playback import NS_PER_S, Message, Playback
-from shipvib_control.bag.sink import stamp_ns_of_cdr
+from shipvib_control.bag.cdr import stamp_ns_of_cdr
+from shipvib_control.bag.playback import Message, Playback
 from shipvib_waves.timing import Pacer
 
 #: What a lockstep play listens to: the graph's answer and the recorder's progress.

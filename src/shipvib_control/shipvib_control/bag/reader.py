@@ -16,9 +16,9 @@ from shipvib_common import contract
 from shipvib_common.multiarray import table_of, vector_of
 from shipvib_common.pose import accel_of, ns_from_stamp, twist_of
 from shipvib_common.rotation import euler_from_quaternion
+from shipvib_control.bag.cdr import TYPESTORE
 from shipvib_control.bag.metadata import custom_data
 from shipvib_control.bag.record import RunRecord
-from shipvib_control.bag.sink import TYPESTORE
 
 
 def _pose_arrays(msgs: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

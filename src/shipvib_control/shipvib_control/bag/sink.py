@@ -9,28 +9,14 @@ Float64MultiArray topic uses the stamp of the k-th message of its sibling (see
 
 from __future__ import annotations
 
-import struct
 from collections import defaultdict, deque
 from pathlib import Path
 
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.typesys import Stores, get_typestore
 
 from shipvib_common.contract import STAMP_SIBLING, TOPIC_TYPES
-
-TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
-_STAMP = struct.Struct("<iI")
-STAMPED_TYPES = ("geometry_msgs/msg/PoseStamped", "geometry_msgs/msg/TwistStamped", "geometry_msgs/msg/AccelStamped",
-                 "rosgraph_msgs/msg/Clock")
-
-
-def stamp_ns_of_cdr(data: bytes | memoryview) -> int:
-    """Header stamp [ns] of a little-endian CDR message whose first field is a Time."""
-    if bytes(data[:2]) != b"\x00\x01":
-        raise ValueError("only little-endian CDR (encapsulation 0x0001) is supported")
-    sec, nanosec = _STAMP.unpack_from(data, 4)
-    return sec * 1_000_000_000 + nanosec
+from shipvib_control.bag.cdr import STAMPED_TYPES, TYPESTORE, stamp_ns_of_cdr
 
 
 def bag_qos(depth: int, reliable: bool, transient_local: bool) -> Qos:

@@ -45,7 +45,7 @@ from shipvib_common.param_files import param_file_text
 from shipvib_common.schema import Spec, specs
 from shipvib_control.bag.metadata import custom_data
 from shipvib_control.bag.playback import Playback
-from shipvib_control.graph.configuration import check_param_files, config_of
+from shipvib_control.graph.configuration import check_param_files, config_of, node_parameters
 from shipvib_control.graph.domain import domain_environment
 from shipvib_control.graph.supervisor import Supervisor
 from shipvib_control.motion.record import ANGLE_UNITS, CONVENTIONS, DEFAULT_ANGLES, DEFAULT_CONVENTION
@@ -126,11 +126,10 @@ def option_value(option: Option, text: str, spec: Spec) -> Any:
 def override_sections(values: dict[str, Any], graph: tuple[NodeSpec, ...] = GRAPH) -> dict[str, dict[str, Any]]:
     """Each value in the section of every node that declares it (a node's section wins over ``/**`` in rcl)."""
     sections: dict[str, dict[str, Any]] = {}
-    for node in graph:
-        names = {name for cls in node.config_classes() for name in specs(cls)}
+    for node, names in node_parameters(graph).items():
         mine = {k: v for k, v in values.items() if k in names}
         if mine:
-            sections[node.name] = mine
+            sections[node] = mine
     unknown = set(values) - {k for s in sections.values() for k in s}
     if unknown:
         raise ConfigError(f"no node of the graph declares {', '.join(sorted(unknown))}")

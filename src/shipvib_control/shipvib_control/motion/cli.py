@@ -24,11 +24,13 @@ from rosbags.rosbag2 import WriterError
 
 from shipvib_common import contract
 from shipvib_common.cli import InputError, OneLineParser, run_cli
+from shipvib_common.constants import NS_PER_S
 from shipvib_common.errors import ConfigError
 from shipvib_common.rotation import quaternion_from_euler
 from shipvib_common.schema import specs
 from shipvib_common.validation import check_range
-from shipvib_control.bag.sink import TYPESTORE, BagSink, bag_qos
+from shipvib_control.bag.cdr import clock_message, pose_message
+from shipvib_control.bag.sink import BagSink, bag_qos
 from shipvib_control.motion.record import (
     ANGLE_UNITS,
     COLUMNS,
@@ -38,7 +40,6 @@ from shipvib_control.motion.record import (
     DEFAULT_MAX_GAP_S,
     DEFAULT_SAMPLE_RATE_HZ,
     INTERPOLATION,
-    NS_PER_S,
     ImportedMotion,
     RecordError,
     import_record,
@@ -59,18 +60,6 @@ BAG_QOS = {topic: bag_qos(DATA_QOS_DEPTH, reliable=True, transient_local=True)
 
 #: Largest |coordinate| of ``--point`` [m].
 POINT_LIMIT_M = 1000.0
-
-_TYPES = TYPESTORE.types
-_CLOCK_TYPE = contract.TOPIC_TYPES[contract.CLOCK]
-_POSE_TYPE = contract.TOPIC_TYPES[contract.SHIP_POSE]
-_Time = _TYPES["builtin_interfaces/msg/Time"]
-_Clock = _TYPES[_CLOCK_TYPE]
-_PoseStamped = _TYPES[_POSE_TYPE]
-_Header = _TYPES["std_msgs/msg/Header"]
-_Pose = _TYPES["geometry_msgs/msg/Pose"]
-_Point = _TYPES["geometry_msgs/msg/Point"]
-_Quaternion = _TYPES["geometry_msgs/msg/Quaternion"]
-
 
 def _parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog=PROG, description=__doc__.split("\n", 1)[0])
@@ -147,13 +136,8 @@ def serialized_samples(motion: ImportedMotion):
     """CDR bytes of (/clock, /ship/pose) for every sample, in order (rosbags' typestore, no rclpy)."""
     rpy = motion.rpy_rad
     quats = quaternion_from_euler(rpy[:, 0], rpy[:, 1], rpy[:, 2]).tolist()
-    for t_ns, (x, y, z), (qx, qy, qz, qw) in zip(motion.t_ns.tolist(), motion.position_m.tolist(), quats,
-                                                 strict=True):
-        stamp = _Time(sec=t_ns // NS_PER_S, nanosec=t_ns % NS_PER_S)
-        pose = _PoseStamped(header=_Header(stamp=stamp, frame_id=contract.WORLD_FRAME),
-                            pose=_Pose(position=_Point(x=x, y=y, z=z),
-                                       orientation=_Quaternion(x=qx, y=qy, z=qz, w=qw)))
-        yield TYPESTORE.serialize_cdr(_Clock(clock=stamp), _CLOCK_TYPE), TYPESTORE.serialize_cdr(pose, _POSE_TYPE)
+    for t_ns, position, quat in zip(motion.t_ns.tolist(), motion.position_m.tolist(), quats, strict=True):
+        yield clock_message(t_ns), pose_message(t_ns, contract.WORLD_FRAME, position, quat)
 
 
 def write_bag(path: Path, motion: ImportedMotion, custom_data: dict[str, str]) -> None:

@@ -35,10 +35,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.spatial.transform import Rotation, Slerp
 
+from shipvib_common.constants import NS_PER_S
 from shipvib_common.lever_arm import lever
 from shipvib_common.rotation import euler_from_matrix, rotation_matrix
-
-NS_PER_S = 1_000_000_000
 
 #: Column names a record may have, in the default order; ``-`` skips a column.
 COLUMNS = ("t", "roll", "pitch", "yaw", "surge", "sway", "heave")
