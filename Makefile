@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 
 # The variables `make run` takes (README "Recipes"; each maps to a launcher option, `shipvib-run --help`).
 # A variable on the command line that is not listed here is refused, with the closest name.
-RUN_VARS := CASE LEVEL HS TP HEADING SPECTRUM SPREADING DURATION SEED MODE CONTROLLER PAYLOAD PARAMS POINT MOTION CONVENTION ANGLES BAG
+RUN_VARS := CASE LEVEL HS TP HEADING SPECTRUM SPREADING DURATION SEED MODE CONTROLLER CONDITIONER PAYLOAD PARAMS POINT MOTION CONVENTION ANGLES BAG
 MAKE_VARS := $(RUN_VARS) PYTHON
 given := $(foreach v,$(.VARIABLES),$(if $(filter command line,$(origin $(v))),$(v)))
 unknown := $(filter-out $(MAKE_VARS),$(given))
@@ -23,12 +23,13 @@ RUN_ARGS  = --case $(CASE) $(if $(LEVEL),--level $(LEVEL)) $(if $(HS),--hs $(HS)
             $(if $(SPREADING),--spreading $(SPREADING)) $(if $(DURATION),--duration $(DURATION)) \
             $(if $(SEED),--seed $(SEED)) $(if $(MODE),--mode $(MODE)) $(foreach f,$(PARAMS),--params $(f)) \
             $(if $(CONTROLLER),--controller $(CONTROLLER)) $(if $(PAYLOAD),--payload $(PAYLOAD)) \
+            $(if $(CONDITIONER),--conditioner $(CONDITIONER)) \
             $(if $(MOTION),--motion $(MOTION)) $(if $(CONVENTION),--convention $(CONVENTION)) \
             $(if $(ANGLES),--angles $(ANGLES)) $(if $(POINT),--point "$(POINT)")
 # `make replay BAG=<dir>`: the bag's /ship/pose re-drives the platform (PARAMS, DURATION apply)
 REPLAY_ARGS = --replay $(BAG) $(if $(DURATION),--duration $(DURATION)) $(foreach f,$(PARAMS),--params $(f)) \
               $(if $(CONTROLLER),--controller $(CONTROLLER)) $(if $(PAYLOAD),--payload $(PAYLOAD)) \
-              $(if $(POINT),--point "$(POINT)")
+              $(if $(CONDITIONER),--conditioner $(CONDITIONER)) $(if $(POINT),--point "$(POINT)")
 
 .PHONY: run replay no-bag test build bench docs venv clean
 

@@ -9,8 +9,14 @@ the same way (``shipvib_control.graph.domain``).
 import os
 
 import pytest
+from hypothesis import settings
 
 from shipvib_control.graph.domain import free_domain
+
+# Property-based tests are deterministic (the same examples every run, no example database) and
+# have no per-example deadline: the machines are shared and noisy.
+settings.register_profile("shipvib", derandomize=True, database=None, deadline=None, print_blob=True)
+settings.load_profile("shipvib")
 
 os.environ["ROS_DOMAIN_ID"] = str(free_domain(1, 50, os.getpid()))  # 1..50; processes 51..100; no-spin 101..150
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"

@@ -3,12 +3,17 @@
 # command line (case*.yaml, run-time overrides) win over this one.
 /**:
   ros__parameters:
-    sample_rate_hz: 100.0        # samples per simulated second (wave_generator, signal_conditioner)
+    # Run-wide: every node that declares one of these must run with the same value.
+    sample_rate_hz: 100.0        # samples per simulated second (wave_generator, signal_conditioner, hexapod_plant)
+    duration_s: 300.0            # simulated duration [s]: the wave generator ends the run, the conditioner parks
+    max_velocity_m_s: 0.6        # leg limits: the plant's drives enforce them, the conditioner's envelope keeps
+    max_acceleration_m_s2: 10.0  # within them
+    leg_margin_m: 0.05           # the envelope: every leg set-point this far inside the stroke ...
+    braking_m_s2: 2.0            # ... braked at this deceleration when the motion would leave it
+    mode: lockstep               # lockstep (sim time, lossless, as fast as it goes) | realtime (wall-paced)
 
 wave_generator:
   ros__parameters:
-    mode: lockstep               # lockstep | realtime
-    duration_s: 300.0            # simulated duration [s]
     realtime_factor: 1.0         # realtime mode: sim seconds per wall second
     wait_for_recorder: true      # start once the recorder has matched every topic
 
@@ -30,6 +35,9 @@ signal_conditioner:
     z_scale: 0.04                # heave scaled to the platform's heave capability
     angle_scale: 1.0             # angles passed 1:1 ...
     angle_limit_rad: 0.26        # ... and limited (soft) to 15 deg
+    conditioning: paper          # paper (the seed's processing) | auto (the most faithful that fits)
+    engage_s: 5.0                # blend in from the neutral pose ...
+    park_s: 5.0                  # ... and back to it at the end
 
 hexapod_plant:
   ros__parameters:

@@ -22,6 +22,7 @@ ADAPTERS = {
     "shipvib_common.multiarray",  # std_msgs Float64MultiArray builders and parsers
     "shipvib_common.pose",  # geometry_msgs PoseStamped conversion
     "shipvib_control.bag.reader",  # parses bag messages with the multiarray helpers
+    "shipvib_control.bag.stream",  # the same, sample by sample
     "shipvib_control.graph.inprocess",  # spins the nodes in one process
 }
 

@@ -11,7 +11,8 @@ from shipvib_control.graph.launcher import override_sections
 
 pytestmark = pytest.mark.integration
 
-PLATFORM = (contract.PLATFORM_REFERENCE, contract.LEG_SETPOINTS, contract.PLATFORM_POSE, contract.LEG_STATE)
+PLATFORM = (contract.PLATFORM_REFERENCE, contract.LEG_SETPOINTS, contract.PLATFORM_CONDITIONING, contract.PLATFORM_POSE,
+            contract.LEG_STATE)
 N = 401  # 4 s at 100 Hz, both ends
 
 
@@ -26,8 +27,9 @@ def source(tmp_path_factory):
 
 
 def player_file(path, source_bag, **values):
+    # as the launcher's replay: the run's end is the bag's (the player plays it all, the conditioner parks there)
     values = {"source_bag": str(source_bag), "topics": [contract.SHIP_POSE], "clock": True, "lockstep": True,
-              "wait_for_recorder": True, "linger": True, **values}
+              "wait_for_recorder": True, "linger": True, "duration_s": 4.0, **values}
     path.write_text(param_file_text(override_sections(values, REPLAY_GRAPH)))
     return path
 

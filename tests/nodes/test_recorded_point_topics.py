@@ -1,4 +1,5 @@
-"""The recorder records /ship/point/* at their own stamps and the reader reads them back; older bags still read.
+"""The recorder records /ship/point/* at their own stamps, /platform/conditioning at the reference's, and the reader
+reads them back; older bags still read.
 
 The recorder is built without spinning and fed serialized messages by hand, as its raw subscriptions would.
 """
@@ -35,6 +36,8 @@ def sample_messages(k: int, with_point: bool = True) -> dict:
         contract.PLATFORM_POSE: pose_stamped(t_ns, contract.PLATFORM_BASE_FRAME, np.zeros(3), np.zeros(3)),
         contract.LEG_STATE: labelled_table(np.zeros((len(contract.LEG_STATE_FIELDS), 6)), contract.LEG_STATE_FIELDS,
                                            "leg"),
+        contract.PLATFORM_CONDITIONING: labelled_table(np.full((len(contract.CONDITIONING_FIELDS), 6), float(k)),
+                                                       contract.CONDITIONING_FIELDS, "axis"),
     }
     if with_point:
         msgs[contract.SHIP_POINT_POSE] = pose_stamped(t_ns, contract.WORLD_FRAME, ship + [5.0, 0.0, 2.0],
@@ -58,6 +61,7 @@ def test_the_point_topics_are_recorded_and_read_back(context, tmp_path):
         recorder.destroy_node()
     record = read_run(bag)
     k = np.arange(N)[:, None]
+    np.testing.assert_array_equal(record.conditioning, np.broadcast_to(k[:, :, None], (N, 5, 6)))
     np.testing.assert_array_equal(record.point_position_m, record.ship_position_m + [5.0, 0.0, 2.0])
     np.testing.assert_array_equal(record.point_velocity_m_s, np.hstack([k, 2.0 * k, np.full((N, 1), 1 / 3)]))
     np.testing.assert_array_equal(record.point_omega_rad_s, np.hstack([0.0 * k, k, np.full((N, 1), 0.5)]))
@@ -66,18 +70,21 @@ def test_the_point_topics_are_recorded_and_read_back(context, tmp_path):
 
 
 def test_a_bag_without_the_point_topics_reads_with_empty_point_signals(tmp_path):
-    # a bag recorded before /ship/point/* existed (or a replay of a CG motion): the seven contract topics only
-    seven = [t for t in contract.PER_SAMPLE_TOPICS if t not in contract.SHIP_POINT_TOPICS]
+    # a bag recorded before /ship/point/* and /platform/conditioning existed: the seven contract topics only
+    seven = [t for t in contract.PER_SAMPLE_TOPICS
+             if t not in (*contract.SHIP_POINT_TOPICS, contract.PLATFORM_CONDITIONING)]
     sink = BagSink(tmp_path / "bag", dict.fromkeys(seven, QOS))
     for k in range(N):
         for topic, msg in sample_messages(k, with_point=False).items():
-            sink.write(topic, serialize_message(msg))
+            if topic in seven:
+                sink.write(topic, serialize_message(msg))
     sink.close()
     record = read_run(tmp_path / "bag")
     assert len(record) == N
     for name in ("point_position_m", "point_velocity_m_s", "point_omega_rad_s", "point_acceleration_m_s2",
                  "point_alpha_rad_s2"):
         assert getattr(record, name).shape == (0, 3), name
+    assert record.conditioning.shape == (0, 5, 6)
 
 
 def test_point_stamps_that_do_not_line_up_with_the_poses_are_refused(tmp_path):

@@ -27,7 +27,7 @@ def _run(sea: str, load: str, controller: str):
     payload, believed = LOADS[load]
     cfg = GraphConfig.from_param_files([PARAMS / "graph.yaml", PARAMS / f"case{case}.yaml"])
     cfg = dataclasses.replace(
-        cfg, run=dataclasses.replace(cfg.run, duration_s=60.0),
+        cfg.with_duration(60.0),
         sea=cfg.sea if tp is None else dataclasses.replace(cfg.sea, tp_s=tp),
         plant=dataclasses.replace(cfg.plant, payload_kg=payload),
         control=dataclasses.replace(cfg.control, controller=controller, controller_payload_kg=believed))

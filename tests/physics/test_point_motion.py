@@ -137,9 +137,10 @@ def test_the_conditioner_at_a_point_reproduces_the_conditioner_fed_with_that_poi
     at_cg_fed_cg = Conditioner(cfg.conditioner, geometry)
     moved = 0.0
     for k in range(len(rpy)):
-        ref_p, ref_rpy, legs = at_point.step(run["position"][k], rpy[k])
-        exp_p, exp_rpy, exp_legs = at_cg.step(run["p_position"][k], rpy[k])
-        cg_p, _, _ = at_cg_fed_cg.step(run["position"][k], rpy[k])
+        t_ns = k * 10_000_000
+        ref_p, ref_rpy, legs, _ = at_point.step(t_ns, run["position"][k], rpy[k])
+        exp_p, exp_rpy, exp_legs, _ = at_cg.step(t_ns, run["p_position"][k], rpy[k])
+        cg_p, _, _, _ = at_cg_fed_cg.step(t_ns, run["position"][k], rpy[k])
         np.testing.assert_allclose(ref_p, exp_p, rtol=0, atol=1e-12)
         np.testing.assert_allclose(legs, exp_legs, rtol=0, atol=1e-12)
         np.testing.assert_array_equal(ref_rpy, exp_rpy)

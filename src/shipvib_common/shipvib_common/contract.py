@@ -36,6 +36,17 @@ HULL_POINTS = "/ship/hull_points"  # latched: hull sample points (fields x_m, y_
 RECORDER_READY = "/shipvib/recorder_ready"  # latched std_msgs/Bool: the recorder has matched every topic
 RECORDED = "/shipvib/recorded"  # std_msgs/UInt64: samples the recorder holds on every per-sample topic
 RUN_PARAMETERS = "/shipvib/run_parameters"  # std_msgs/String, in the bag only: every node's parameters (YAML)
+PLATFORM_CONDITIONING = "/platform/conditioning"  # Float64MultiArray: what the conditioner did to each axis
+
+#: Columns of /platform/conditioning: the six axes of a pose, in the order of a pose [m, m, m, rad, rad, rad].
+AXES = ("x", "y", "z", "roll", "pitch", "yaw")
+#: Rows of /platform/conditioning (one message per /platform/reference, its stamp):
+#: ``unlimited`` the conditioned but unlimited motion, offset from the neutral pose [m, rad] (washout and the
+#: scale: paper the fixed scales, auto the adaptive gain); ``gain`` the scale applied [-]; ``limited`` 1 where
+#: a soft limit (per axis, or the workspace's on every axis) changed the axis; ``envelope`` how much of the step
+#: towards the limited pose the envelope held back, 0 (free) .. 1 (braking); ``engagement`` the engage/park
+#: weight, 0 (neutral) .. 1 (engaged). The last two are one value, repeated in each column.
+CONDITIONING_FIELDS = ("unlimited", "gain", "limited", "envelope", "engagement")
 
 # The motion of a point P on board, fixed at ``point_m`` (body FLU, from the CG) of ship_motion: one message
 # per /ship/pose, same stamp, all in the world frame (lever-arm transform, ``shipvib_common.lever_arm``).
@@ -62,14 +73,17 @@ TOPIC_TYPES = {
     SHIP_POINT_POSE: "geometry_msgs/msg/PoseStamped",
     SHIP_POINT_TWIST: "geometry_msgs/msg/TwistStamped",
     SHIP_POINT_ACCEL: "geometry_msgs/msg/AccelStamped",
+    PLATFORM_CONDITIONING: "std_msgs/msg/Float64MultiArray",
 }
 
-#: The seven contract topics and the three of the point on board carry one message per sample of a run.
+#: The seven contract topics, the three of the point on board and the conditioner's account carry one message
+#: per sample of a run.
 PER_SAMPLE_TOPICS = (
     CLOCK, WAVE_ELEVATION, SHIP_POSE, PLATFORM_REFERENCE, LEG_SETPOINTS, PLATFORM_POSE, LEG_STATE,
-    *SHIP_POINT_TOPICS,
+    *SHIP_POINT_TOPICS, PLATFORM_CONDITIONING,
 )
 
 #: A Float64MultiArray has no header: its k-th message takes the stamp of the k-th message
 #: of the stamped topic published with it by the same node for the same sample.
-STAMP_SIBLING = {WAVE_ELEVATION: CLOCK, LEG_SETPOINTS: PLATFORM_REFERENCE, LEG_STATE: PLATFORM_POSE}
+STAMP_SIBLING = {WAVE_ELEVATION: CLOCK, LEG_SETPOINTS: PLATFORM_REFERENCE, LEG_STATE: PLATFORM_POSE,
+                 PLATFORM_CONDITIONING: PLATFORM_REFERENCE}

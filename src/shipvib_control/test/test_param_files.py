@@ -21,7 +21,7 @@ def test_the_shipped_parameter_files_pass():
     [
         ("wave_generator:\n  ros__parameters:\n    hs: 3.0\n",
          "wave_generator: unknown parameter 'hs'; did you mean 'hs_m'?"),
-        ("hexapod_plant:\n  ros__parameters:\n    duration_s: 5.0\n", "unknown parameter 'duration_s'"),
+        ("hexapod_plant:\n  ros__parameters:\n    ramp_s: 5.0\n", "unknown parameter 'ramp_s'"),
         ("/**:\n  ros__parameters:\n    dureation_s: 5.0\n", "/**: unknown parameter 'dureation_s'; did you mean"),
         ("wave_generater:\n  ros__parameters:\n    seed: 2\n", "unknown node section 'wave_generater'"),
         ("/**:\n  ros__parameters:\n    1: 2\n", "/**: unknown parameter '1'"),
@@ -55,3 +55,17 @@ def test_every_node_s_values_are_checked_the_recorder_s_included(tmp_path):
     path.write_text("recorder:\n  ros__parameters:\n    idle_timeout_s: 0.0\n")
     with pytest.raises(ValueError, match=re.escape("recorder: idle_timeout_s must be in (0, 3600] s")):
         check_param_files([PARAMS / "graph.yaml", path])
+
+
+@pytest.mark.parametrize(("section", "name", "value"), [("hexapod_plant", "max_velocity_m_s", 0.5),
+                                                        ("signal_conditioner", "duration_s", 60.0),
+                                                        ("wave_generator", "mode", "realtime")])
+def test_a_run_wide_parameter_set_for_one_node_only_is_refused(tmp_path, section, name, value):
+    # the plant's limits are the conditioner's envelope; the run's end and pacing are every node's
+    path = tmp_path / "one.yaml"
+    path.write_text(f"{section}:\n  ros__parameters:\n    {name}: {value}\n")
+    with pytest.raises(ValueError, match=rf"{name} must be the same for every node that declares it \(set it in "
+                                         rf"/\*\*\), got .*{section} "):
+        check_param_files([PARAMS / "graph.yaml", path])
+    path.write_text(f"/**:\n  ros__parameters:\n    {name}: {value}\n")
+    assert check_param_files([PARAMS / "graph.yaml", path])

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from shipvib_control.bag.record import RunRecord
-from shipvib_control.bag.report import tracking_stats
+from shipvib_control.bag.report import format_summary, tracking_stats
 from shipvib_platform.geometry import emotion_1500
 
 GEOMETRY = emotion_1500().geometry
@@ -44,3 +44,60 @@ def test_errors_are_distance_and_relative_rotation_angle():
 def test_settling_time_beyond_the_run_is_refused():
     with pytest.raises(ValueError, match="settle_s must be below"):
         tracking_stats(record(), settle_s=10.0)
+
+
+def test_statistics_fed_row_by_row_equal_those_of_the_whole_record():
+    from shipvib_control.bag.report import RunAccumulator
+    from shipvib_control.bag.stream import record_chunks
+
+    rec = record()
+    whole = tracking_stats(rec, settle_s=0.5)
+    accumulator = RunAccumulator(0.5)
+    for row in record_chunks(rec, 1):
+        accumulator.update(row)
+    by_row = accumulator.result()
+    for name in ("samples", "limit_counts", "legs_outside_stroke_samples", "assessed"):
+        assert getattr(by_row, name) == getattr(whole, name)
+    for name in ("position_max_m", "position_rms_m", "orientation_max_rad", "orientation_rms_rad",
+                 "leg_force_max_n", "leg_overshoot_max_m", "reference_orientation_rms_rad"):
+        assert getattr(by_row, name) == pytest.approx(getattr(whole, name), rel=1e-12), name
+
+
+def test_a_reference_that_barely_moves_is_not_assessed():
+    rec = record()
+    rec.reference_rpy_rad[:] = 0.0
+    rec.platform_rpy_rad[:] = 0.0
+    stats = tracking_stats(rec, settle_s=0.5)
+    assert not stats.assessed and not stats.within_seed_bounds()
+    assert stats.not_assessed.startswith("the reference barely moved after settling (RMS 0.000 mm and 0.0000 deg")
+    assert "result: not assessed: the reference barely moved" in format_summary(stats)
+    assert "within the seed's bounds" not in format_summary(stats)
+
+
+def test_a_run_shorter_than_the_seas_ramp_plus_the_settling_is_not_assessed():
+    from shipvib_control.bag.run_info import RunInfo
+
+    stats = tracking_stats(record(), settle_s=0.5, info=RunInfo(ramp_s=20.0))
+    assert not stats.assessed and not stats.within_seed_bounds() and stats.ramp_s == 20.0
+    assert stats.not_assessed == ("the sea never developed (the 1.99 s run is shorter than the sea's 20 s ramp "
+                                  "plus 0.5 s of settling)")
+
+
+def test_a_two_second_offline_run_of_case1_is_not_assessed(capsys):
+    # Before this, a 2 s run printed "heave range 0.00 m ... result: within the seed's bounds".
+    from harness import PARAMS
+
+    from shipvib_control.bag.run_info import RunInfo
+    from shipvib_control.graph import offline
+
+    files = [PARAMS / "graph.yaml", PARAMS / "case1.yaml"]
+    cfg = offline.GraphConfig.from_param_files(files)
+    cfg = cfg.with_duration(2.0)
+    stats = tracking_stats(offline.run_offline(cfg), settle_s=1.0, info=RunInfo(ramp_s=cfg.sea.ramp_s))
+    assert cfg.sea.ramp_s == 20.0  # case1.yaml
+    assert not stats.assessed and not stats.within_seed_bounds()
+    assert "the sea never developed" in stats.not_assessed and "barely moved" in stats.not_assessed
+    assert offline.main([*(str(f) for f in files), "--duration", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "result: not assessed: the sea never developed (the 2 s run is shorter than the sea's 20 s ramp" in out
+    assert "within the seed's bounds" not in out

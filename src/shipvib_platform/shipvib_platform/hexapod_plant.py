@@ -3,14 +3,24 @@
 The simulated eMotion-1500 (top and legs, drives, end stops; ``plant``) under its leg
 controller (the seed's PID or the model feed-forward), integrated internally at
 ``control_rate_hz`` between set-points. Parameters: the fields of :class:`PlantSettings`,
-:class:`ControllerSettings`, :class:`PidGains`, :class:`ActuatorLimits` and :class:`DriveModel`.
+:class:`ControllerSettings`, :class:`PidGains`, :class:`ActuatorLimits`, :class:`DriveModel` and
+:class:`EnvelopeConfig`.
 The k-th set-point takes its time, and the feed-forward its reference pose, from the k-th
 /platform/reference.
+
+In realtime mode the plant watches its set-points on the wall clock: when none came for
+``setpoint_timeout_s`` before the run's last sample, it parks (``parking``: back to the neutral
+pose along the engage/park generator, inside the envelope of :class:`EnvelopeConfig`), publishing
+one sample per sample period, and ignores set-points that come after. In lockstep the set-points
+are the plant's clock: while none comes, no time passes.
 """
 
 from __future__ import annotations
 
+import time
+
 from geometry_msgs.msg import PoseStamped
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray
 
@@ -22,8 +32,11 @@ from shipvib_common.pairing import KthPairer
 from shipvib_common.parameters import declare_config
 from shipvib_common.pose import ns_from_stamp, pose_of, pose_stamped
 from shipvib_common.qos import DATA_QOS
+from shipvib_common.run_timing import last_sample_s
 from shipvib_platform.actuator import ActuatorLimits, DriveModel
 from shipvib_platform.controller import ControllerSettings
+from shipvib_platform.envelope import Envelope, EnvelopeConfig
+from shipvib_platform.parking import Parking
 from shipvib_platform.pid import PidGains
 from shipvib_platform.sampling import PlantSettings, build_plant
 
@@ -38,18 +51,54 @@ class HexapodPlantNode(Node):
         gains = declare_config(self, PidGains)
         limits = declare_config(self, ActuatorLimits)
         drive = declare_config(self, DriveModel)
+        envelope = declare_config(self, EnvelopeConfig)
         self.core = build_plant(gains, settings, limits, drive, control)
+        self.settings = settings
+        self.period_ns = round(1e9 / settings.sample_rate_hz)
+        self.span_ns = round(last_sample_s(settings.duration_s, settings.sample_rate_hz) * 1e9)
+        self.make_envelope = lambda: Envelope(self.core.plant.hexapod.geometry, limits, envelope,
+                                              settings.sample_rate_hz)
+        self.parking: Parking | None = None
+        self.first_ns: int | None = None
+        self.last_arrival_s: float | None = None  # wall (monotonic) time of the last set-point
         self.pose_pub = self.create_publisher(PoseStamped, contract.PLATFORM_POSE, DATA_QOS)
         self.leg_pub = self.create_publisher(Float64MultiArray, contract.LEG_STATE, DATA_QOS)
         self.pairer = KthPairer(self.on_sample)
         self.create_subscription(PoseStamped, contract.PLATFORM_REFERENCE, self.pairer.stamped, DATA_QOS)
         self.create_subscription(Float64MultiArray, contract.LEG_SETPOINTS, self.pairer.data, DATA_QOS)
+        if settings.mode == "realtime" and settings.setpoint_timeout_s > 0.0:
+            self.create_timer(1e-9 * self.period_ns, lambda: self.on_tick(time.monotonic()),
+                              clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def on_sample(self, reference: PoseStamped, setpoints: Float64MultiArray) -> None:
         """Run the loop up to this sample, publish the measured state, take the new set-point."""
+        if self.parking is not None:
+            self.get_logger().error("a set-point after the park on lost set-points: ignored (the run is over for "
+                                    "the platform)", throttle_duration_sec=10.0)
+            return
         t_ns = ns_from_stamp(reference.header.stamp)
         position, rpy = pose_of(reference)
         self.core.sample(t_ns, vector_of(setpoints, contract.N_LEGS), position, rpy)
+        self.first_ns = t_ns if self.first_ns is None else self.first_ns
+        self.last_arrival_s = time.monotonic()
+        self.publish_state(t_ns)
+
+    def on_tick(self, now_s: float) -> None:
+        """Realtime watchdog at wall time ``now_s`` [s]: park when the set-points stopped before the run's end."""
+        if self.parking is None:
+            if (self.last_arrival_s is None or self.core.samples < 2
+                    or self.core.t_ns - self.first_ns >= self.span_ns
+                    or now_s - self.last_arrival_s < self.settings.setpoint_timeout_s):
+                return
+            self.get_logger().warning(
+                f"no set-point for {now_s - self.last_arrival_s:.2f} s after t = {self.core.t_ns * 1e-9:.3f} s: "
+                f"parking (back to the neutral pose over {self.settings.setpoint_park_s:g} s)")
+            self.parking = Parking(self.core, self.make_envelope(), self.settings.setpoint_park_s, self.period_ns)
+        if not self.parking.done:
+            self.publish_state(self.parking.step())
+
+    def publish_state(self, t_ns: int) -> None:
+        """Publish the measured pose and leg state of the sample at ``t_ns``."""
         plant = self.core.plant
         self.pose_pub.publish(pose_stamped(t_ns, contract.PLATFORM_BASE_FRAME, plant.position_m, plant.rpy_rad))
         self.leg_pub.publish(labelled_table(plant.leg_state, contract.LEG_STATE_FIELDS, "leg"))

@@ -16,6 +16,7 @@ import numpy as np
 
 from shipvib_common.constants import STANDARD_GRAVITY_M_S2
 from shipvib_common.errors import ConfigError, DivergedError
+from shipvib_common.run_timing import duration_param, mode_param
 from shipvib_common.schema import Config, param
 from shipvib_platform.actuator import ActuatorLimits, DriveModel
 from shipvib_platform.controller import ControllerSettings, build_controller
@@ -26,7 +27,10 @@ from shipvib_platform.plant import HexapodPlant
 
 @dataclasses.dataclass(frozen=True)
 class PlantSettings(Config):
-    """Plant parameters besides the controller's and the drives': rates [Hz], payload [kg], legs, start, gravity."""
+    """Plant parameters besides the controller's and the drives'.
+
+    Rates [Hz], payload [kg], legs, start, gravity, the park on lost set-points, the run's pacing and length.
+    """
 
     sample_rate_hz: float = param(100.0, "rate of the leg set-points [Hz] (shared with the graph through /**)",
                                   "Hz", low=1.0, high=10_000.0)
@@ -40,6 +44,12 @@ class PlantSettings(Config):
                                      "(bumpless start)")
     gravity_m_s2: float = param(STANDARD_GRAVITY_M_S2, "gravity acting on the top platform [m/s^2] (0: diagnostics)",
                                 "m/s^2", low=0.0, high=100.0)
+    setpoint_timeout_s: float = param(1.0, "realtime mode: park when no set-point came for this long [s of wall "
+                                      "time] (0: never)", "s", low=0.0, high=3600.0)
+    setpoint_park_s: float = param(5.0, "park on lost set-points: back to the neutral pose over this time [s]", "s",
+                                   low=0.0, high=600.0, low_open=True)
+    mode: str = mode_param()
+    duration_s: float = duration_param()
 
     def check(self) -> None:
         """The plant integrates a whole number of control periods per set-point."""
@@ -58,6 +68,18 @@ class SampledPlant:
         self.plant = plant
         self._setpoint: np.ndarray | None = None
         self._t_ns = 0
+        self._references = np.zeros((2, 6))  # the last two reference poses [m, rad], the latest first
+        self.samples = 0
+
+    @property
+    def t_ns(self) -> int:
+        """Time of the last sample [ns]."""
+        return self._t_ns
+
+    @property
+    def last_references(self) -> tuple[np.ndarray, np.ndarray]:
+        """The last reference pose and the one before it, each (6,) [m, rad] (the park continues from them)."""
+        return self._references[0].copy(), self._references[1].copy()
 
     def sample(self, t_ns: int, setpoint_m: np.ndarray, reference_position_m: np.ndarray,
                reference_rpy_rad: np.ndarray) -> None:
@@ -78,6 +100,9 @@ class SampledPlant:
         self.plant.controller.begin(self.plant.time_s, setpoint, rate, reference_position_m, reference_rpy_rad)
         self._setpoint = setpoint
         self._t_ns = t_ns
+        self._references[1] = self._references[0]
+        self._references[0, :3], self._references[0, 3:] = reference_position_m, reference_rpy_rad
+        self.samples += 1
 
     def _check_bounded(self, t_ns: int) -> None:
         """Raise DivergedError when the state is not finite, a leg is far past a stop or ten times too fast."""

@@ -12,24 +12,20 @@ was not back before the next tick (deadline misses).
 from __future__ import annotations
 
 import dataclasses
-import math
 
 from shipvib_common.errors import ConfigError
+from shipvib_common.run_timing import duration_param, mode_param, sample_count
 from shipvib_common.schema import Config, param
-
-MODES = ("lockstep", "realtime")
 
 
 @dataclasses.dataclass(frozen=True)
 class RunConfig(Config):
     """Parameters of a run's time base (shared by every node through the /** parameter scope)."""
 
-    mode: str = param("lockstep", "lockstep (sim time, lossless, as fast as it goes) or realtime (wall-paced)",
-                      choices=MODES)
+    mode: str = mode_param()
     sample_rate_hz: float = param(100.0, "samples per simulated second [Hz]", "Hz", low=1.0, high=10_000.0,
                                   rule="dividing 1 s into whole ns")
-    duration_s: float = param(300.0, "simulated duration of the run [s]", "s", low=0.0, high=86_400.0, low_open=True,
-                              rule="at least 1 sample period")
+    duration_s: float = duration_param()
     realtime_factor: float = param(1.0, "realtime mode: simulated seconds per wall second [-]", low=0.01, high=100.0)
     lockstep_window: int = param(16, "lockstep: samples in flight through the graph (1: strict step by step; at most "
                                  "half the QoS depth of 100)", low=1, high=50)
@@ -58,7 +54,7 @@ class RunConfig(Config):
 
         Both ends are samples when duration_s is a whole number of periods.
         """
-        return math.floor(self.duration_s * self.sample_rate_hz + 1e-6) + 1  # 1e-6: decimal round-off
+        return sample_count(self.duration_s, self.sample_rate_hz)
 
     def sample_time_ns(self, k: int) -> int:
         """Time of sample k [ns]."""

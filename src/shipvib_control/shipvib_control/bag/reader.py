@@ -6,10 +6,10 @@ deserialized messages as they read rclpy's.
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from pathlib import Path
 
 import numpy as np
-import yaml
 from rosbags.rosbag2 import Reader
 
 from shipvib_common import contract
@@ -19,6 +19,7 @@ from shipvib_common.rotation import euler_from_quaternion
 from shipvib_control.bag.cdr import TYPESTORE
 from shipvib_control.bag.metadata import custom_data
 from shipvib_control.bag.record import RunRecord
+from shipvib_control.bag.run_info import conditioner_point, stored_sections
 
 
 def _pose_arrays(msgs: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -60,15 +61,20 @@ def messages(bag: Path) -> dict[str, list]:
     return out
 
 
-def _conditioner_point(parameters: str) -> tuple:
-    """The conditioner's ``point_m`` in the bag's stored parameters (0 0 0 when it has none)."""
-    section = (yaml.safe_load(parameters) or {}).get("signal_conditioner", {}) if parameters else {}
-    return tuple(float(v) for v in section.get("ros__parameters", {}).get("point_m", (0.0, 0.0, 0.0)))
+#: Per-sample topics a run's bag may lack: a replay has neither the point's topics nor a sea; a bag recorded
+#: before /platform/conditioning existed lacks it.
+OPTIONAL_TOPICS = (*contract.SHIP_POINT_TOPICS, contract.WAVE_ELEVATION, contract.PLATFORM_CONDITIONING)
+
+
+def missing_topics(topics: Collection[str]) -> list[str]:
+    """The per-sample topics every run's bag holds that are not among ``topics``."""
+    return [t for t in contract.PER_SAMPLE_TOPICS if t not in topics and t not in OPTIONAL_TOPICS]
 
 
 def read_run(bag: Path | str) -> RunRecord:
     """The per-sample signals of a recorded run.
 
+    /platform/conditioning is optional too (a bag recorded before it existed: shape (0, 5, 6)).
     The point on board's signals (/ship/point/*) are optional: a point signal whose topic the bag
     does not hold (a bag recorded before these topics existed, a replay of a CG motion) is an
     empty array of shape (0, 3). So is /waves/elevation (a replay has no sea): then ``waves`` has
@@ -78,22 +84,35 @@ def read_run(bag: Path | str) -> RunRecord:
     not line up.
     """
     msgs = messages(Path(bag))
-    optional = (*contract.SHIP_POINT_TOPICS, contract.WAVE_ELEVATION)  # a replay has neither
-    missing = [t for t in contract.PER_SAMPLE_TOPICS if t not in msgs and t not in optional]
+    missing = missing_topics(msgs)
     if missing:
         raise ValueError(f"bag {bag} has no messages on {missing}")
+    params = msgs.get(contract.RUN_PARAMETERS, [])
+    parameters = params[0].data if params else ""
+    return record_of(msgs, f"bag {bag}", parameters, custom_data(Path(bag)).get("shipvib.sea", ""),
+                     conditioner_point(stored_sections(parameters)))
+
+
+def record_of(msgs: dict[str, list], where: str, parameters: str = "", sea: str = "",
+              point_m: tuple = (0.0, 0.0, 0.0)) -> RunRecord:
+    """The record of deserialized per-sample messages by topic, message k of each topic being sample k.
+
+    The record ends with the shortest topic. A topic among ``OPTIONAL_TOPICS`` that ``msgs`` lacks
+    is empty (see :func:`read_run`). ValueError (naming ``where``) if the stamps do not line up.
+    """
     t_ship, ship_pos, ship_rpy = _pose_arrays(msgs[contract.SHIP_POSE])
     t_ref, ref_pos, ref_rpy = _pose_arrays(msgs[contract.PLATFORM_REFERENCE])
     t_plat, plat_pos, plat_rpy = _pose_arrays(msgs[contract.PLATFORM_POSE])
     n = min(len(t_ship), len(t_ref), len(t_plat))
     if not (np.array_equal(t_ship[:n], t_ref[:n]) and np.array_equal(t_ref[:n], t_plat[:n])):
-        raise ValueError(f"bag {bag}: pose stamps of ship, reference and platform do not line up")
+        raise ValueError(f"{where}: pose stamps of ship, reference and platform do not line up")
     point = _point_arrays(msgs)
     n = min([n, *(len(stamps) for stamps, _ in point.values())])
+    conditioning = msgs.get(contract.PLATFORM_CONDITIONING)
+    if conditioning is not None:
+        n = min(n, len(conditioning))
     if not all(np.array_equal(stamps[:n], t_ship[:n]) for stamps, _ in point.values()):
-        raise ValueError(f"bag {bag}: stamps of /ship/point/* and /ship/pose do not line up")
-    params = msgs.get(contract.RUN_PARAMETERS, [])
-    sea = custom_data(Path(bag)).get("shipvib.sea", "")
+        raise ValueError(f"{where}: stamps of /ship/point/* and /ship/pose do not line up")
     return RunRecord(
         t_ns=t_ship[:n],
         waves=np.array([table_of(m, contract.WAVE_FIELDS) for m in msgs[contract.WAVE_ELEVATION][:n]])
@@ -107,7 +126,9 @@ def read_run(bag: Path | str) -> RunRecord:
         platform_rpy_rad=plat_rpy[:n],
         leg_state=np.array([table_of(m, contract.LEG_STATE_FIELDS) for m in msgs[contract.LEG_STATE][:n]]),
         **{name: values[:n] for name, (_, values) in point.items()},
-        parameters=params[0].data if params else "",
+        **({"conditioning": np.array([table_of(m, contract.CONDITIONING_FIELDS) for m in conditioning[:n]])}
+           if conditioning is not None else {}),
+        parameters=parameters,
         sea=sea,
-        point_m=_conditioner_point(params[0].data if params else ""),
+        point_m=point_m,
     )

@@ -6,10 +6,17 @@ import dataclasses
 
 import numpy as np
 
+from shipvib_common.contract import AXES, CONDITIONING_FIELDS
+
 
 def _no_samples() -> np.ndarray:
     """A point signal of a bag without its topic: no samples, shape (0, 3)."""
     return np.zeros((0, 3))
+
+
+def _no_conditioning() -> np.ndarray:
+    """/platform/conditioning of a bag recorded before it existed: no samples, shape (0, 5, 6)."""
+    return np.zeros((0, len(CONDITIONING_FIELDS), len(AXES)))
 
 
 #: Fields of a record that describe the run rather than sample it.
@@ -47,6 +54,9 @@ class RunRecord:
         the ship's angular acceleration, frame world.
         Each point signal has shape (0, 3) when its topic is not in the bag (a bag recorded before these
         topics existed, a replay of a CG motion).
+    conditioning : (N, 5, 6)
+        /platform/conditioning rows (``contract.CONDITIONING_FIELDS``) per axis (``contract.AXES``); shape
+        (0, 5, 6) for a bag recorded before the topic existed.
     parameters : str
         Every node's parameters as the run resolved them (a parameter file) as stored in the bag; "" offline.
     sea : str
@@ -70,6 +80,7 @@ class RunRecord:
     point_omega_rad_s: np.ndarray = dataclasses.field(default_factory=_no_samples)
     point_acceleration_m_s2: np.ndarray = dataclasses.field(default_factory=_no_samples)
     point_alpha_rad_s2: np.ndarray = dataclasses.field(default_factory=_no_samples)
+    conditioning: np.ndarray = dataclasses.field(default_factory=_no_conditioning)
     parameters: str = ""
     sea: str = ""
     point_m: tuple = (0.0, 0.0, 0.0)  # the conditioner's point on board (body FLU from the CG) [m]

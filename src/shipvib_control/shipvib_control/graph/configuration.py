@@ -25,6 +25,12 @@ RCLPY_PARAMETERS = frozenset({"use_sim_time", "start_type_description_service"})
 #: rclpy reads ``qos_overrides.<topic>.<publisher|subscription>.<policy>`` (dotted names).
 QOS_OVERRIDES_PREFIX = "qos_overrides."
 
+#: Parameters of the one run or the one platform: every node that declares one must run with the same value
+#: (graph.yaml sets them in ``/**``): the run's pacing, sample rate and length, the legs' limits, which the
+#: plant enforces, and the envelope, which the conditioner keeps and the plant's park on lost set-points too.
+RUN_WIDE = ("mode", "sample_rate_hz", "duration_s", "max_force_n", "max_velocity_m_s", "max_acceleration_m_s2",
+            "leg_margin_m", "braking_m_s2")
+
 #: A parameter source: a file path, or (name, sections) built in memory (the launcher's overrides).
 Sections = Mapping[str, Mapping[str, Any]]
 
@@ -100,13 +106,25 @@ def check_param_files(sources: Iterable[Path | str | tuple[str, Sections]],
             except ConfigError as err:
                 raise ConfigError(f"{spec.name}: {err}") from None
         configs[spec.name] = tuple(built)
+    check_run_wide(configs)
     return configs
 
 
+def check_run_wide(configs: dict[str, tuple[Any, ...]]) -> None:
+    """ConfigError when two nodes would run with different values of a ``RUN_WIDE`` parameter."""
+    for name in RUN_WIDE:
+        values = {node: getattr(c, name) for node, built in configs.items() for c in built if hasattr(c, name)}
+        if len(set(values.values())) > 1:
+            found = ", ".join(f"{node} {value!r}" for node, value in values.items())
+            raise ConfigError(f"{name} must be the same for every node that declares it (set it in /**), got {found}")
+
+
 def config_of(configs: dict[str, tuple[Any, ...]], cls: type) -> Any:
-    """The one configuration of class ``cls`` among every node's."""
-    (found,) = [c for node in configs.values() for c in node if isinstance(c, cls)]
-    return found
+    """The configuration of class ``cls`` among every node's (nodes that share a class hold equal ones)."""
+    found = {c for node in configs.values() for c in node if isinstance(c, cls)}
+    if len(found) != 1:
+        raise ConfigError(f"the nodes hold {len(found)} different {cls.__name__} configurations, expected one")
+    return found.pop()
 
 
 def run_record(files: Iterable[Path | str], nodes: Iterable[str] = (), sea: str = "") -> tuple[str, str]:

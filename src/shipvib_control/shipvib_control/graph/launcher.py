@@ -40,6 +40,7 @@ from typing import Any
 import yaml
 
 from shipvib_common import contract
+from shipvib_common.constants import NS_PER_S
 from shipvib_common.errors import ConfigError
 from shipvib_common.manifest import GRAPH, PLAYER, REPLAY_GRAPH, NodeSpec, recorded_topics
 from shipvib_common.param_files import param_file_text
@@ -86,6 +87,8 @@ OPTIONS: tuple[Option, ...] = (
            "body frame (FLU: x forward, y port, z up) from the CG", "POINT"),
     Option("--controller", "controller", "leg controller: pid (the seed's) or feedforward (model-based)",
            "CONTROLLER"),
+    Option("--conditioner", "conditioning", "signal conditioning: paper (the seed's scales and washout) or auto "
+           "(angles 1:1, translations by the largest gain that fits)", "CONDITIONER"),
     Option("--payload", "payload_kg", "payload on the platform [kg] (the feed-forward's model believes the same "
            "unless controller_payload_kg says otherwise)", "PAYLOAD"),
     Option("--bag", "bag_path", "bag directory to create (default: bags/run-<UTC time>-<sea>)"),
@@ -325,7 +328,8 @@ def _replay_sources(args: argparse.Namespace, graph: tuple[NodeSpec, ...]) -> So
     """A replay: the player plays the bag's /ship/pose and /clock in lockstep.
 
     The conditioner's and the plant's parameters are those stored in the bag (``--params`` files
-    and options win over them); the sample rate is the bag's.
+    and options win over them); the sample rate is the bag's, and so is the run's end (``duration_s``:
+    the bag's span, unless ``--duration`` says less).
     """
     for flag in ("case", "level"):
         if getattr(args, flag) not in (None, "1"):
@@ -339,9 +343,13 @@ def _replay_sources(args: argparse.Namespace, graph: tuple[NodeSpec, ...]) -> So
         sections = {k: v for k, v in yaml.safe_load(stored["shipvib.parameters"]).items() if k in kept}
     sections = {k: dict(v["ros__parameters"]) for k, v in sections.items()}
     rate = playback.sample_rate_hz()
+    span_s = (playback.end_ns - playback.start_ns) / NS_PER_S  # the run's end: the bag's last stamp
     for node in graph:
-        if "sample_rate_hz" in {f for c in node.config_classes() for f in specs(c)}:
+        declared = {f for c in node.config_classes() for f in specs(c)}
+        if "sample_rate_hz" in declared:
             sections.setdefault(node.name, {}).setdefault("sample_rate_hz", rate)  # the stored one wins
+        if "duration_s" in declared:  # the player plays it all, the conditioner parks at its end (--duration wins)
+            sections.setdefault(node.name, {})["duration_s"] = span_s
     player = {"source_bag": str(source), "topics": [contract.SHIP_POSE], "clock": True, "lockstep": True,
               "wait_for_recorder": True, "linger": True}
     sections[PLAYER.name] = {**sections.get(PLAYER.name, {}), **player}

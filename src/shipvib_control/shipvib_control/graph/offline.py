@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shipvib_common.contract import LEG_STATE_FIELDS
+from shipvib_common.contract import AXES, CONDITIONING_FIELDS, LEG_STATE_FIELDS
 from shipvib_common.errors import ConfigError, DivergedError
 from shipvib_common.rotation import wire_rpy
 from shipvib_control.bag.record import RunRecord
@@ -26,6 +26,7 @@ from shipvib_control.conditioning import Conditioner, ConditionerConfig
 from shipvib_control.graph.configuration import check_param_files, config_of
 from shipvib_platform.actuator import ActuatorLimits, DriveModel
 from shipvib_platform.controller import ControllerSettings
+from shipvib_platform.envelope import EnvelopeConfig
 from shipvib_platform.geometry import emotion_1500
 from shipvib_platform.pid import PidGains
 from shipvib_platform.sampling import PlantSettings, build_plant
@@ -50,6 +51,7 @@ class GraphConfig:
     control: ControllerSettings = dataclasses.field(default_factory=ControllerSettings)
     limits: ActuatorLimits = dataclasses.field(default_factory=ActuatorLimits)
     drive: DriveModel = dataclasses.field(default_factory=DriveModel)
+    envelope: EnvelopeConfig = dataclasses.field(default_factory=EnvelopeConfig)
 
     @classmethod
     def from_param_files(cls, files: Iterable[Path | str]) -> GraphConfig:
@@ -65,6 +67,11 @@ class GraphConfig:
         """Pick the cores' configurations out of every node's (``configuration.check_param_files``)."""
         return cls(**{name: config_of(configs, kind) for name, kind in typing.get_type_hints(cls).items()})
 
+    def with_duration(self, duration_s: float) -> GraphConfig:
+        """The same run, ``duration_s`` long (the wave generator ends it there, the conditioner parks there)."""
+        return dataclasses.replace(self, run=dataclasses.replace(self.run, duration_s=duration_s),
+                                   conditioner=dataclasses.replace(self.conditioner, duration_s=duration_s))
+
 
 def run_offline(config: GraphConfig) -> RunRecord:
     """All samples of a run, computed in one process."""
@@ -72,7 +79,7 @@ def run_offline(config: GraphConfig) -> RunRecord:
     ship = SampledShip(ShipMotion(config.ship))
     x_m, y_m, _ = ship.motion.sample_points()
     waves = build_wave_field(config.sea).point_evaluator(x_m, y_m)
-    conditioner = Conditioner(config.conditioner, emotion_1500().geometry)
+    conditioner = Conditioner(config.conditioner, emotion_1500().geometry, config.limits, config.envelope)
     plant = build_plant(config.gains, config.plant, config.limits, config.drive, config.control)
     n = run.n_samples
     rec = RunRecord(
@@ -86,6 +93,7 @@ def run_offline(config: GraphConfig) -> RunRecord:
         platform_position_m=np.empty((n, 3)),
         platform_rpy_rad=np.empty((n, 3)),
         leg_state=np.empty((n, len(LEG_STATE_FIELDS), 6)),
+        conditioning=np.empty((n, len(CONDITIONING_FIELDS), len(AXES))),
         **{f"point_{name}": np.empty((n, 3)) for name in PointMotion._fields},
         sea=config.sea.describe(),
         point_m=config.conditioner.point_m,
@@ -97,10 +105,10 @@ def run_offline(config: GraphConfig) -> RunRecord:
         rec.ship_position_m[k], rec.ship_rpy_rad[k] = position, wire_rpy(rpy)
         for name, value in zip(PointMotion._fields, ship.point_motion(), strict=True):  # /ship/point/*: float64
             getattr(rec, f"point_{name}")[k] = value  # fields, exact on the wire (orientation: the ship's)
-        ref_position, ref_rpy, legs = conditioner.step(position, rec.ship_rpy_rad[k])
-        rec.reference_position_m[k], rec.reference_rpy_rad[k] = ref_position, wire_rpy(ref_rpy)
-        rec.setpoints_m[k] = legs
-        plant.sample(t_ns, legs, ref_position, rec.reference_rpy_rad[k])
+        ref = conditioner.step(t_ns, position, rec.ship_rpy_rad[k])
+        rec.reference_position_m[k], rec.reference_rpy_rad[k] = ref.position_m, wire_rpy(ref.rpy_rad)
+        rec.setpoints_m[k], rec.conditioning[k] = ref.legs_m, ref.account
+        plant.sample(t_ns, ref.legs_m, ref.position_m, rec.reference_rpy_rad[k])
         rec.platform_position_m[k] = plant.plant.position_m
         rec.platform_rpy_rad[k] = wire_rpy(plant.plant.rpy_rad)
         rec.leg_state[k] = plant.plant.leg_state
@@ -110,6 +118,8 @@ def run_offline(config: GraphConfig) -> RunRecord:
 def main(argv: list[str] | None = None) -> int:
     """``shipvib-offline PARAMS.yaml... [--duration S] [--settle S] [--check]``: run offline, print the summary."""
     from shipvib_control.bag.report import format_summary, seconds_arg, settling_with_warning, tracking_stats
+    from shipvib_control.bag.run_info import RunInfo
+    from shipvib_control.graph.configuration import resolved_sections
 
     parser = argparse.ArgumentParser(prog="shipvib-offline", description=__doc__.splitlines()[0])
     parser.add_argument("params", nargs="+", type=Path, help="ROS 2 parameter files, later ones win")
@@ -120,15 +130,19 @@ def main(argv: list[str] | None = None) -> int:
                         help="only check the files: every name known to the graph, every value valid")
     args = parser.parse_args(argv)
     try:
-        config = GraphConfig.from_param_files(args.params)
+        node_configs = check_param_files(args.params)
+        config = GraphConfig.from_node_configs(node_configs)
         if args.check:
             return 0
         if args.duration is not None:
-            config = dataclasses.replace(config, run=dataclasses.replace(config.run, duration_s=args.duration))
+            config = config.with_duration(args.duration)
         start = time.perf_counter()
         record = run_offline(config)
         wall_s = time.perf_counter() - start
-        stats = tracking_stats(record, settling_with_warning(record, args.settle, parser.prog))
+        x_m, y_m, _ = ShipMotion(config.ship).sample_points()
+        info = RunInfo.from_sections(resolved_sections(node_configs), name="offline", sea=record.sea,
+                                     hull_points_m=np.vstack([x_m, y_m]))
+        stats = tracking_stats(record, settling_with_warning(float(record.t_s[-1]), args.settle, parser.prog), info)
     except (OSError, ConfigError) as err:
         print(f"shipvib-offline: {err}", file=sys.stderr)
         return 2

@@ -11,7 +11,7 @@ import math
 
 from shipvib_common.manifest import ALL_NODES, NodeSpec
 from shipvib_common.schema import field_default, spec_of
-from shipvib_control.graph.configuration import RCLPY_PARAMETERS
+from shipvib_control.graph.configuration import RCLPY_PARAMETERS, RUN_WIDE
 from shipvib_control.graph.launcher import LAUNCHER_MAKE_VARIABLES, OPTIONS, declared_specs
 
 HEADER = """# Parameters
@@ -26,8 +26,9 @@ interval as a floating-point or integer range where rcl can express one), and `s
 that no node declares is refused with the closest known name: rcl would silently ignore it).
 
 Parameters are fixed at start-up (read-only: the cores are built from them). Units are SI, angles in
-radians. An integer is accepted for a float. `sample_rate_hz` is shared through `/**`. Every node also
-takes rclpy's own {rclpy} and `qos_overrides.*`.
+radians. An integer is accepted for a float. The run-wide parameters ({run_wide}) are set in `/**`: every node
+that declares one must run with the same value ([time.md](time.md#run-wide-parameters)). Every node also takes
+rclpy's own {rclpy} and `qos_overrides.*`.
 """
 
 
@@ -84,7 +85,8 @@ def options_section() -> str:
 
 def render(graph: tuple[NodeSpec, ...] = ALL_NODES) -> str:
     """The whole reference."""
-    header = HEADER.format(rclpy=", ".join(f"`{name}`" for name in sorted(RCLPY_PARAMETERS)))
+    header = HEADER.format(rclpy=", ".join(f"`{name}`" for name in sorted(RCLPY_PARAMETERS)),
+                           run_wide=", ".join(f"`{name}`" for name in RUN_WIDE))
     return "\n".join([header, options_section(), *(node_section(n) for n in graph)])
 
 
