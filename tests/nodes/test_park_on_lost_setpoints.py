@@ -62,9 +62,11 @@ def test_lost_setpoints_in_realtime_park_the_platform_smoothly_inside_the_envelo
         legs = np.array(_park(node))
         parking = node.parking
         assert parking is not None and parking.done
-        assert node.core.t_ns == 300 * PERIOD_NS - PERIOD_NS + round(PARK_S * RATE_HZ) * PERIOD_NS
-        # at the neutral pose, at rest (the set-point; the platform follows it within its tracking error)
-        np.testing.assert_allclose(parking.envelope.pose, [*GEOMETRY.neutral_position_m, 0, 0, 0], atol=1e-12)
+        # done once its time is over and the set-point is the neutral pose at rest (two equal samples there)
+        park_end_ns = 299 * PERIOD_NS + round(PARK_S * RATE_HZ) * PERIOD_NS
+        assert park_end_ns <= node.core.t_ns <= park_end_ns + 5 * PERIOD_NS
+        np.testing.assert_array_equal(parking.envelope.pose, GEOMETRY.neutral_pose)
+        np.testing.assert_array_equal(parking.envelope.leg_rates_m_s, 0.0)
         np.testing.assert_allclose(node.core.plant.position_m, GEOMETRY.neutral_position_m, atol=2e-3)
         # inside the envelope all the way, its velocity and acceleration limits included
         limits, margin = ActuatorLimits(), EnvelopeConfig().leg_margin_m
@@ -107,3 +109,15 @@ def test_no_park_in_lockstep_nor_after_the_run_s_last_sample(context, mode):
         assert node.parking is None
     finally:
         node.destroy_node()
+
+
+def test_a_watchdog_shorter_than_ten_wall_sample_periods_is_refused():
+    # at realtime_factor 0.01 a sample takes 1 s of wall time: a 1 s watchdog would park between samples
+    from shipvib_common.errors import ConfigError
+    from shipvib_platform.sampling import PlantSettings
+
+    with pytest.raises(ConfigError, match=r"setpoint_timeout_s must be 0 or at least 10 sample periods of wall "
+                                          r"time, 10 / \(sample_rate_hz \* realtime_factor\) = 10 s, got 1.0"):
+        PlantSettings(mode="realtime", realtime_factor=0.01, setpoint_timeout_s=1.0)
+    assert PlantSettings(mode="realtime", realtime_factor=0.01, setpoint_timeout_s=10.0).setpoint_timeout_s == 10.0
+    assert PlantSettings(mode="lockstep", realtime_factor=0.01, setpoint_timeout_s=1.0)  # no watchdog in lockstep

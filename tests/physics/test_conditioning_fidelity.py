@@ -26,7 +26,7 @@ MOVES = np.array([1e-3] * 3 + [np.deg2rad(0.01)] * 3)
 ENGAGEMENT = CONDITIONING_FIELDS.index("engagement")
 
 
-def _fidelity(case: int, conditioning: str) -> tuple[dict, object]:
+def _fidelity(case: int, conditioning: str) -> tuple[dict, object, float]:
     cfg = GraphConfig.from_param_files([PARAMS / "graph.yaml", PARAMS / f"case{case}.yaml"]).with_duration(DURATION_S)
     cfg = dataclasses.replace(cfg, conditioner=dataclasses.replace(cfg.conditioner, conditioning=conditioning),
                               control=dataclasses.replace(cfg.control, controller="feedforward"))
@@ -38,7 +38,7 @@ def _fidelity(case: int, conditioning: str) -> tuple[dict, object]:
     for i, axis in enumerate(AXES):
         if ship[:, i].std() > MOVES[i]:
             out[axis] = (achieved[:, i].std() / ship[:, i].std(), np.corrcoef(achieved[:, i], ship[:, i])[0, 1])
-    return out, record
+    return out, record, cfg.envelope.leg_margin_m
 
 
 @pytest.fixture(scope="module")
@@ -48,8 +48,8 @@ def runs():
 
 @pytest.mark.parametrize("case", [1, 2])
 def test_auto_reproduces_at_least_as_much_of_the_ship_as_paper_on_every_axis(runs, case):
-    paper, _ = runs[(case, "paper")]
-    auto, _ = runs[(case, "auto")]
+    paper, _, _ = runs[(case, "paper")]
+    auto, _, _ = runs[(case, "auto")]
     assert set(auto) == set(paper) and len(paper) == 3  # head seas: x, z, pitch; beam seas: y, z, roll
     for axis, (ratio, correlation) in auto.items():
         paper_ratio, paper_correlation = paper[axis]
@@ -62,7 +62,7 @@ def test_auto_reproduces_at_least_as_much_of_the_ship_as_paper_on_every_axis(run
 
 @pytest.mark.parametrize("case", [1, 2])
 def test_angles_that_fit_are_reproduced_one_to_one(runs, case):
-    auto, _ = runs[(case, "auto")]
+    auto, _, _ = runs[(case, "auto")]
     angle = "pitch" if case == 1 else "roll"  # head seas pitch the ship, beam seas roll it
     ratio, correlation = auto[angle]
     assert 0.95 <= ratio <= 1.05 and correlation >= 0.99
@@ -70,7 +70,7 @@ def test_angles_that_fit_are_reproduced_one_to_one(runs, case):
 
 @pytest.mark.parametrize("key", [(1, "paper"), (1, "auto"), (2, "paper"), (2, "auto")])
 def test_every_run_engages_from_and_parks_at_the_neutral_pose_inside_the_envelope(runs, key):
-    _, record = runs[key]
+    _, record, margin = runs[key]
     neutral = GEOMETRY.neutral_position_m
     for k in (0, -1):
         np.testing.assert_allclose(record.reference_position_m[k], neutral, atol=1e-12)
@@ -78,5 +78,6 @@ def test_every_run_engages_from_and_parks_at_the_neutral_pose_inside_the_envelop
     # at rest at the end: the smoother step leaves the motion as (t / park_s)^3, 1e-7 of it a period before
     np.testing.assert_allclose(record.reference_position_m[-2], neutral, atol=1e-8)
     legs = record.setpoints_m
-    assert legs.min() >= GEOMETRY.min_leg_length_m + 0.02 - 1e-12
-    assert legs.max() <= GEOMETRY.max_leg_length_m - 0.02 + 1e-12
+    assert margin == 0.05  # the envelope's default
+    assert legs.min() >= GEOMETRY.min_leg_length_m + margin - 1e-12
+    assert legs.max() <= GEOMETRY.max_leg_length_m - margin + 1e-12

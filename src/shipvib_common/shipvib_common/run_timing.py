@@ -22,6 +22,12 @@ def mode_param() -> Any:
                  "(shared through /**)", choices=MODES)
 
 
+def realtime_factor_param() -> Any:
+    """The ``realtime_factor`` field, declared once for every configuration that takes it."""
+    return param(1.0, "realtime mode: simulated seconds per wall second [-] (shared through /**)", low=0.01,
+                 high=100.0)
+
+
 def duration_param() -> Any:
     """The ``duration_s`` field, declared once for every configuration that takes it."""
     return param(300.0, "simulated duration of the run [s] (shared through /**)", "s", low=0.0, high=86_400.0,

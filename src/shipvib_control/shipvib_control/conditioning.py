@@ -71,21 +71,22 @@ class ConditionerConfig(Config):
                               choices=CONDITIONINGS)
     sample_rate_hz: float = param(100.0, "rate of the ship poses [Hz] (the washout filters are designed for it)",
                                   "Hz", low=1.0, high=10_000.0)
-    xy_scale: float = param(0.05, "scale of surge and sway after washout [-]", low=0.0, high=1.0)
-    xy_cutoff_hz: float = param(0.05, "washout (2nd-order high-pass) cut-off of surge and sway [Hz]", "Hz",
+    xy_scale: float = param(0.05, "paper: scale of surge and sway after washout [-]", low=0.0, high=1.0)
+    xy_cutoff_hz: float = param(0.05, "paper: washout (2nd-order high-pass) cut-off of surge and sway [Hz]", "Hz",
                                 low=0.0, rule=CUTOFF_RULE)
-    xy_limit_m: float = param(0.10, "soft limit of the platform x, y excursion [m]", "m", low=0.0, high=1.0,
+    xy_limit_m: float = param(0.10, "paper: soft limit of the platform x, y excursion [m]", "m", low=0.0, high=1.0,
                               low_open=True)
-    z_scale: float = param(0.04, "scale of heave after washout [-]", low=0.0, high=1.0)
-    z_cutoff_hz: float = param(0.02, "washout cut-off of heave [Hz]", "Hz", low=0.0, rule=CUTOFF_RULE)
-    z_limit_m: float = param(0.20, "soft limit of the platform heave about the neutral height [m]", "m", low=0.0,
-                             high=1.0, low_open=True)
-    angle_scale: float = param(1.0, "scale of roll, pitch and yaw [-]", low=0.0, high=1.0)
-    yaw_cutoff_hz: float = param(0.02, "washout cut-off of yaw [Hz] (roll and pitch are not washed out)", "Hz",
-                                 low=0.0, rule=CUTOFF_RULE)
-    angle_limit_rad: float = param(0.26, "soft limit of roll, pitch and yaw [rad]", "rad", low=0.0, high=0.6,
-                                   low_open=True)
-    knee: float = param(0.8, "fraction of a limit up to which the signal passes unchanged [-]", low=0.0, high=1.0,
+    z_scale: float = param(0.04, "paper: scale of heave after washout [-]", low=0.0, high=1.0)
+    z_cutoff_hz: float = param(0.02, "paper: washout cut-off of heave [Hz]", "Hz", low=0.0, rule=CUTOFF_RULE)
+    z_limit_m: float = param(0.20, "paper: soft limit of the platform heave about the neutral height [m]", "m",
+                             low=0.0, high=1.0, low_open=True)
+    angle_scale: float = param(1.0, "paper: scale of roll, pitch and yaw [-] (auto: 1)", low=0.0, high=1.0)
+    yaw_cutoff_hz: float = param(0.02, "paper: washout cut-off of yaw [Hz] (roll and pitch are not washed out)",
+                                 "Hz", low=0.0, rule=CUTOFF_RULE)
+    angle_limit_rad: float = param(0.26, "soft limit of roll, pitch and yaw [rad] (both modes)", "rad", low=0.0,
+                                   high=0.6, low_open=True)
+    knee: float = param(0.8, "fraction of a limit up to which the signal passes unchanged [-] (both modes; also the "
+                        "workspace soft limit's and the auto gain's share of the stroke)", low=0.0, high=1.0,
                         low_open=True, high_open=True)
     auto_washout_hz: float = param(0.01, "auto: washout cut-off of surge, sway, heave and yaw [Hz]", "Hz", low=0.0,
                                    rule=CUTOFF_RULE)
@@ -96,19 +97,24 @@ class ConditionerConfig(Config):
     auto_release_s: float = param(600.0, "auto: window of the slow estimate, by which the gain recovers [s]", "s",
                                   low=0.1, high=86_400.0, rule="at least auto_attack_s")
     engage_s: float = param(5.0, "engage: the motion is blended in from the neutral pose over this time after the "
-                            "first sample [s]", "s", low=0.0, high=600.0)
+                            "first sample [s] (0: none, the run starts mid-motion)", "s", low=0.0, high=600.0,
+                            rule="0 or at least 1 s")
     park_s: float = param(5.0, "park: the motion is blended out to the neutral pose over this time before the "
-                          "run's end [s]", "s", low=0.0, high=600.0)
+                          "run's end [s] (0: none, the run ends mid-motion)", "s", low=0.0, high=600.0,
+                          rule="0 or at least 1 s")
     duration_s: float = duration_param()
     point_m: tuple = point_param()  # the same parameter as the ship's: one launcher option sets both
 
     def check(self) -> None:
-        """Washout cut-offs well below the Nyquist frequency (a tenth of the sample rate); the windows; point_m."""
+        """Washout cut-offs below a tenth of the sample rate; engage and park of 0 or >= 1 s; the windows; point_m."""
         for name in ("xy_cutoff_hz", "z_cutoff_hz", "yaw_cutoff_hz", "auto_washout_hz"):
             value = getattr(self, name)
             if value > 0.1 * self.sample_rate_hz:
                 raise ConfigError(f"{name} must be at most 0.1 * sample_rate_hz = {0.1 * self.sample_rate_hz:g} Hz, "
                                   f"got {value!r}")
+        for name in ("engage_s", "park_s"):  # shorter, the envelope cannot follow the blend of a rough sea
+            if 0.0 < getattr(self, name) < 1.0:
+                raise ConfigError(f"{name} must be 0 (none) or at least 1 s, got {getattr(self, name)!r}")
         if self.auto_release_s < self.auto_attack_s:
             raise ConfigError(f"auto_release_s must be at least auto_attack_s = {self.auto_attack_s:g} s, "
                               f"got {self.auto_release_s!r}")
@@ -151,14 +157,15 @@ class Conditioner:
         limits = ActuatorLimits() if limits is None else limits
         envelope = EnvelopeConfig() if envelope is None else envelope
         self.envelope = Envelope(geometry, limits, envelope, c.sample_rate_hz)
-        self._neutral = np.concatenate([geometry.neutral_position_m, np.zeros(3)])
+        self._neutral = geometry.neutral_pose
         self._gain: WorkspaceGain | None = None
         if c.conditioning == "auto":  # channels: x, y, z, roll, pitch, yaw
             cutoffs = [c.auto_washout_hz] * 3 + [0.0, 0.0, c.auto_washout_hz]
             self._scale = np.ones(6)
             budget = 0.5 * geometry.stroke_m - envelope.leg_margin_m
             self._gain = WorkspaceGain(jacobian(geometry, geometry.neutral_position_m, np.zeros(3)), budget,
-                                       c.auto_peak_factor, c.auto_attack_s, c.auto_release_s, c.sample_rate_hz)
+                                       c.auto_peak_factor, c.auto_attack_s, c.auto_release_s, c.sample_rate_hz,
+                                       peak_share=c.knee)
             self._limit = np.array([*axis_reach_m(geometry, self.envelope.low_m, self.envelope.high_m),
                                     *[c.angle_limit_rad] * 3])
         else:
@@ -171,7 +178,7 @@ class Conditioner:
         # None at the CG: the CG pose passes as it is (bit for bit, no work)
         self._point = np.array(c.point_m) if any(c.point_m) else None
         self._first_ns: int | None = None
-        self._last_pose = np.zeros(6)
+        self._last_pose: np.ndarray | None = None
         self.limited_samples = 0
         self.envelope_samples = 0
         self.invalid_samples = 0  # ship poses with a value that is not finite, replaced by the last finite one
@@ -186,13 +193,16 @@ class Conditioner:
         if self._point is not None:
             position_m = point_position(position_m, rotation_matrix(*rpy_rad), self._point)
         pose = np.concatenate([position_m, rpy_rad])
-        if not np.all(np.isfinite(pose)):  # a pose that is no pose: the last one holds (zero at the start)
-            self.invalid_samples += 1
-            pose = self._last_pose
-        self._last_pose = pose
-        if self._first_ns is None:  # washout from the first pose: the ship's rest height is not a step
-            self._washout.reset(pose)
+        if self._first_ns is None:  # the run's first sample: the engage starts here
             self._first_ns = t_ns
+        if not np.all(np.isfinite(pose)):  # a pose that is no pose: the last one holds
+            self.invalid_samples += 1
+            if self._last_pose is None:  # none yet: the platform stays at neutral
+                return self._hold(t_ns)
+            pose = self._last_pose
+        if self._last_pose is None:  # washout from the first pose: the ship's rest position is not a step
+            self._washout.reset(pose)
+        self._last_pose = pose
         washed = self._washout.step(pose)
         scale = self._scale.copy()
         if self._gain is not None:
@@ -200,12 +210,19 @@ class Conditioner:
         unlimited = scale * washed
         limited = soft_limit(unlimited, self._limit, self.config.knee)
         weight = self._engagement.weight((t_ns - self._first_ns) * 1e-9)
-        offset, inside = self._workspace.apply(weight * limited)
-        pose, legs, held_back = self.envelope.step(self._neutral + offset)
+        offset, inside, legs = self._workspace.apply(weight * limited)
+        pose, legs, held_back = self.envelope.step(self._neutral + offset, legs)
         clipped = (limited != unlimited) | (inside < 1.0)
         self.limited_samples += bool(clipped.any())
         self.envelope_samples += held_back > 0.0
         account = np.stack([unlimited, scale, clipped.astype(float), np.full(6, held_back), np.full(6, weight)])
+        return Conditioned(pose[:3], pose[3:], legs, account)
+
+    def _hold(self, t_ns: int) -> Conditioned:
+        """Before the first finite ship pose: the envelope's way to neutral (at rest there already), no motion."""
+        pose, legs, held_back = self.envelope.step(self._neutral)
+        weight = self._engagement.weight((t_ns - self._first_ns) * 1e-9)
+        account = np.stack([np.zeros(6), self._scale, np.zeros(6), np.full(6, held_back), np.full(6, weight)])
         return Conditioned(pose[:3], pose[3:], legs, account)
 
 

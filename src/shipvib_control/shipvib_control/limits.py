@@ -62,21 +62,27 @@ class WorkspaceLimit:
     def __init__(self, geometry: HexapodGeometry, low_m: float, high_m: float, knee: float) -> None:
         self.geometry = geometry
         self._mid, self._half = 0.5 * (low_m + high_m), 0.5 * (high_m - low_m)
-        self._neutral = np.concatenate([geometry.neutral_position_m, np.zeros(3)])
+        self._neutral = geometry.neutral_pose
         self.knee = knee
 
-    def usage(self, offset: np.ndarray) -> float:
-        """The usage of the pose neutral + ``offset`` (6,) [m, rad]."""
+    def legs_m(self, offset: np.ndarray) -> np.ndarray:
+        """The leg lengths [m] of the pose neutral + ``offset`` (6,) [m, rad] (seed eq. (16))."""
         pose = self._neutral + offset
-        return float(np.abs(inverse_kinematics(self.geometry, pose[:3], pose[3:]) - self._mid).max() / self._half)
+        return inverse_kinematics(self.geometry, pose[:3], pose[3:])
 
-    def apply(self, offset: np.ndarray) -> tuple[np.ndarray, float]:
-        """The limited offset and its scale factor s in (0, 1] (1: passed unchanged)."""
-        usage = self.usage(offset)
+    def usage(self, offset: np.ndarray, legs_m: np.ndarray | None = None) -> float:
+        """The usage of the pose neutral + ``offset`` (6,) [m, rad] (``legs_m``: its legs, if known)."""
+        legs = self.legs_m(offset) if legs_m is None else legs_m
+        return float(np.abs(legs - self._mid).max() / self._half)
+
+    def apply(self, offset: np.ndarray) -> tuple[np.ndarray, float, np.ndarray | None]:
+        """The limited offset, its scale factor s in (0, 1] (1: passed unchanged) and, when passed, its legs [m]."""
+        legs = self.legs_m(offset)
+        usage = self.usage(offset, legs)
         if usage <= self.knee:
-            return offset, 1.0
+            return offset, 1.0, legs
         target = float(soft_limit(usage, 1.0, self.knee))
         scale = target / usage
         for _ in range(self.ITERATIONS):
             scale *= target / self.usage(scale * offset)
-        return scale * offset, scale
+        return scale * offset, scale, None

@@ -24,7 +24,7 @@ smaller of the two: it falls as fast as the sea grows and
 recovers slowly when it calms, so it changes smoothly (no step in the reference) and a passing
 lull does not let it overshoot. A sea that is still building (the sea's ramp, the first minute of a
 record) is not known yet from its moments: so the gain is also at most the *peak-held* gain, the
-largest that keeps the current sample's leg excursions within ``PEAK_SHARE`` of the budget, held at
+largest that keeps the current sample's leg excursions within ``peak_share`` of the budget, held at
 its lowest and recovering towards ``max_gain`` over ``attack_s``, from 0 at the start: the gain grows
 as the motion becomes known (63 % of ``max_gain`` after ``attack_s``, if nothing else binds). In a
 steady sea designed for k sigma it rarely binds (a 2.8 sigma excursion); while the motion grows it
@@ -44,9 +44,12 @@ import numpy as np
 
 #: Time constant of each of the two lags that smooth the gain [s].
 SMOOTHING_S = 1.0
-#: The share of the budget a sample's own leg excursions may use at the peak-held gain [-] (the workspace
-#: soft limit's knee, ``ConditionerConfig.knee``'s default).
-PEAK_SHARE = 0.8
+
+
+def _top_of_common_interval(low: np.ndarray, high: np.ndarray, max_gain: float) -> np.ndarray:
+    """The largest g in [0, max_gain] inside every leg's interval [low_i, high_i] (last axis), else 0."""
+    top = np.minimum(high.min(axis=-1), max_gain)
+    return np.where(top >= np.maximum(low.max(axis=-1), 0.0), top, 0.0)
 
 
 class WorkspaceGain:
@@ -66,10 +69,13 @@ class WorkspaceGain:
         Rate of :meth:`step`.
     max_gain : -
         The largest gain (1: translations 1:1).
+    peak_share : -
+        The share of the budget a sample's own leg excursions may use at the peak-held gain (the
+        conditioner passes its ``knee``, where its workspace soft limit starts).
     """
 
     def __init__(self, jacobian: np.ndarray, budget_m: float, peak_factor: float, attack_s: float,
-                 release_s: float, sample_rate_hz: float, max_gain: float = 1.0) -> None:
+                 release_s: float, sample_rate_hz: float, max_gain: float = 1.0, peak_share: float = 0.8) -> None:
         self._jacobian = np.asarray(jacobian, dtype=float)
         self._bound = (budget_m / peak_factor) ** 2
         dt = 1.0 / sample_rate_hz
@@ -80,16 +86,17 @@ class WorkspaceGain:
         self._lags = [0.0, 0.0]
         self._budget = budget_m
         self._held = 0.0  # the peak-held gain of the current samples: nothing is known of the motion at the start
-        self._recover = 1.0 - math.exp(-dt / attack_s)
+        self._recover = float(self._forget[0, 0, 0])  # the held gain recovers over the attack window
         self.max_gain = max_gain
+        self.peak_share = peak_share
 
     def fitting_gain(self, motion: np.ndarray) -> float:
         """Take one sample of the washed-out motion (6,) [m, rad]; the gain that fits it and the moments so far [-]."""
         return min(self.moment_gain(motion), self.peak_gain(motion))
 
     def peak_gain(self, motion: np.ndarray) -> float:
-        """The peak-held gain that keeps this sample's legs within ``PEAK_SHARE`` of the budget (module docstring)."""
-        excursion = PEAK_SHARE * self._budget
+        """The peak-held gain that keeps this sample's legs within ``peak_share`` of the budget (module docstring)."""
+        excursion = self.peak_share * self._budget
         moved = self._jacobian[:, :3] @ motion[:3]  # leg i's excursion is g moved_i + fixed_i
         fixed = self._jacobian[:, 3:] @ motion[3:]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -98,8 +105,7 @@ class WorkspaceGain:
         fits_anyway = np.abs(fixed) <= excursion
         low = np.where(free, np.where(fits_anyway, -np.inf, np.inf), ends[0])
         high = np.where(free, np.where(fits_anyway, np.inf, -np.inf), ends[1])
-        now = min(float(high.min()), self.max_gain)
-        now = now if now >= max(float(low.max()), 0.0) else 0.0
+        now = float(_top_of_common_interval(low, high, self.max_gain))
         self._held = min(now, self._held + self._recover * (self.max_gain - self._held))
         return self._held
 
@@ -122,8 +128,7 @@ class WorkspaceGain:
             high = np.where(moved, (-b + half_width) / a, np.where(c <= self._bound, np.inf, -np.inf))
         fits = ~(moved & (discriminant < 0.0))
         low, high = np.where(fits, low, np.inf), np.where(fits, high, -np.inf)
-        gain = min(float(high.min()), self.max_gain)
-        return gain if gain >= max(float(low.max()), 0.0) else 0.0
+        return float(_top_of_common_interval(low, high, self.max_gain).min())  # each window's, the smaller
 
     def step(self, motion: np.ndarray) -> float:
         """Take one sample of the washed-out motion (6,) [m, rad]; the gain for it, the fitting gain smoothed [-]."""

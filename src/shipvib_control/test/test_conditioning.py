@@ -185,7 +185,9 @@ def test_the_workspace_limit_passes_poses_below_the_knee_and_brings_the_others_s
     scales = np.linspace(0.0, 3.0, 601)
     used, factors = [], []
     for scale in scales:
-        offset, factor = limit.apply(scale * direction)
+        offset, factor, legs = limit.apply(scale * direction)
+        if legs is not None:  # passed unchanged: its legs come along, the IK of the pose
+            np.testing.assert_array_equal(legs, limit.legs_m(offset))
         np.testing.assert_array_equal(offset, factor * (scale * direction))  # one factor, every axis
         used.append(limit.usage(offset))
         factors.append(factor)
@@ -198,3 +200,10 @@ def test_the_workspace_limit_passes_poses_below_the_knee_and_brings_the_others_s
     assert used.max() < 1.0 and np.any(np.array(factors) < 1.0)
     assert np.all(np.diff(used) >= -1e-9)  # monotone along the ray ...
     assert np.abs(np.diff(used)).max() < 2.0 * np.abs(np.diff(used[:50])).max()  # ... and never steeper than at 0
+
+
+@pytest.mark.parametrize("name", ["engage_s", "park_s"])
+def test_an_engage_or_park_shorter_than_a_second_is_refused_and_zero_means_none(name):
+    with pytest.raises(ValueError, match=rf"{name} must be 0 \(none\) or at least 1 s, got 0.5"):
+        ConditionerConfig(**{name: 0.5})
+    assert getattr(ConditionerConfig(**{name: 0.0}), name) == 0.0

@@ -178,8 +178,8 @@ def _config(mode: str, n: int, engage_s: float, park_s: float) -> ConditionerCon
 
 @pytest.mark.parametrize("mode", ["paper", "auto"])
 @settings(max_examples=20)
-@given(motion=ship_motions(), engage_s=st.sampled_from([0.0, 0.5, 1.0, 5.0]),
-       park_s=st.sampled_from([0.5, 1.0, 2.0, 5.0]))
+@given(motion=ship_motions(), engage_s=st.sampled_from([0.0, 1.0, 1.5, 5.0]),
+       park_s=st.sampled_from([1.0, 1.5, 2.0, 5.0]))
 def test_any_ship_motion_gives_a_reference_inside_the_envelope(mode, motion, engage_s, park_s):
     positions, rpys = motion
     cond = Conditioner(_config(mode, len(positions), engage_s, park_s), GEOMETRY)
@@ -214,7 +214,7 @@ def test_a_run_of_one_huge_step_in_both_modes_never_leaves_the_envelope():
     positions[100:] = [100.0, -100.0, 100.0]
     rpys[100:] = [3.0, -3.0, 3.0]
     for mode in ("paper", "auto"):
-        cond = Conditioner(_config(mode, n, 0.0, 0.5), GEOMETRY)
+        cond = Conditioner(_config(mode, n, 0.0, 1.0), GEOMETRY)
         out = _run(cond, positions, rpys)
         check_run(cond, out)
         assert cond.envelope_samples > 0 and cond.limited_samples > 0

@@ -139,3 +139,21 @@ def test_the_point_option_sets_the_ship_and_the_conditioner_and_the_report_names
         assert overrides[node]["ros__parameters"]["point_m"] == [40.0, 5.0, 10.0]
     assert offline.main([str(f) for f in p.param_files]) == 0
     assert "point on board: x 40 y 5 z 10 m from the CG (body FLU)" in capsys.readouterr().out
+
+
+def test_a_replay_ends_at_the_bag_s_last_stamp_and_refuses_a_longer_duration(workspace, tmp_path):
+    # the conditioner parks at the run's end: a replay's duration_s is the played span of the bag (2 s here,
+    # 201 poses at 100 Hz), set for the player and the conditioner alike (run-wide), --duration at most that
+    from pose_bag import write_pose_bag
+
+    from shipvib_control.graph.configuration import RUN_WIDE
+
+    bag = write_pose_bag(tmp_path / "bag", 201)
+    replay = plan(workspace, "--replay", str(bag), "--log-dir", str(tmp_path / "log"))
+    durations = {node: c.duration_s for node, configs in replay.configs.items() for c in configs
+                 if hasattr(c, "duration_s")}
+    assert "duration_s" in RUN_WIDE and durations == {"signal_conditioner": 2.0, "hexapod_plant": 2.0, "player": 2.0}
+    shorter = plan(workspace, "--replay", str(bag), "--duration", "1.5", "--log-dir", str(tmp_path / "log"))
+    assert {c.duration_s for configs in shorter.configs.values() for c in configs if hasattr(c, "duration_s")} == {1.5}
+    with pytest.raises(ConfigError, match=r"^--duration 3: a replay is at most the bag's 2 s$"):
+        plan(workspace, "--replay", str(bag), "--duration", "3", "--log-dir", str(tmp_path / "log"))

@@ -8,9 +8,10 @@ fit and no g helps. Here that is computed with plain matrix products and a root 
 (E[Re(a e^{iwt}) Re(b e^{iwt})] = Re(a conj(b)) / 2) or as the exponentially weighted mean of
 the samples so far, weights exp(-(t_K - t_j) / T) normalised by their sum (the docstring's windows).
 
-Numbers: the eMotion-1500 (seed sec. 3.3, ``geometry.emotion_1500``); the budget is the
-conditioner's, half the stroke (0.62 m) less the envelope margin (0.02 m, ``EnvelopeConfig``);
-k = 3.5 is ``ConditionerConfig.auto_peak_factor``'s default.
+Numbers: the eMotion-1500 (seed sec. 3.3, ``geometry.emotion_1500``); the budget is half the stroke
+(0.62 m) less a margin of 0.02 m, for which the examples below are built (the conditioner's default
+``EnvelopeConfig`` margin is 0.05 m, a budget of 0.26 m); k = 3.5 is ``ConditionerConfig.auto_peak_factor``'s
+default.
 """
 
 import math
@@ -25,7 +26,7 @@ from shipvib_platform.kinematics import jacobian
 
 GEOMETRY = emotion_1500().geometry
 J = jacobian(GEOMETRY, GEOMETRY.neutral_position_m, np.zeros(3))
-BUDGET_M = 0.5 * GEOMETRY.stroke_m - 0.02  # 0.29 m: the budget of a 0.02 m margin, for which the examples are built
+BUDGET_M = 0.5 * GEOMETRY.stroke_m - 0.02  # 0.29 m: a 0.02 m margin (the default is 0.05), the examples' budget
 K = 3.5  # ConditionerConfig.auto_peak_factor default
 RATE_HZ = 100.0
 DT = 1.0 / RATE_HZ
@@ -313,14 +314,14 @@ def test_the_peak_held_gain_starts_at_zero_recovers_over_the_attack_window_and_c
     held = np.array([gain.peak_gain(np.zeros(6)) for _ in range(1_000)])
     alpha = 1.0 - math.exp(-DT / attack_s)
     np.testing.assert_allclose(held, 1.0 - (1.0 - alpha) ** np.arange(1, 1_001), rtol=0, atol=1e-12)
-    # A heave of 2 m: the held gain keeps the current sample's legs within PEAK_SHARE of the budget,
+    # A heave of 2 m: the held gain keeps the current sample's legs within peak_share (0.8) of the budget,
     # |J_iz| g z <= 0.8 b, and holds its lowest value (the peak) while it recovers only slowly.
-    from shipvib_control.workspace_gain import PEAK_SHARE
-
+    peak_share = gain.peak_share
     z = np.zeros(6)
     z[2] = 2.0
     capped = gain.peak_gain(z)
-    assert capped == pytest.approx(PEAK_SHARE * BUDGET_M / (np.abs(J[:, 2]).max() * 2.0), rel=1e-12)
+    assert peak_share == 0.8
+    assert capped == pytest.approx(peak_share * BUDGET_M / (np.abs(J[:, 2]).max() * 2.0), rel=1e-12)
     after = gain.peak_gain(np.zeros(6))
     assert capped < after <= capped + alpha * (1.0 - capped) + 1e-15
 

@@ -27,9 +27,11 @@ brake stops every leg together (all stop after V / a_b; leg i covers |v_i| V / (
 faster than sqrt(2 a_b |d_i - L_i|) + a_b dt, the rate from which the brake would stop it there
 (without it, a reference that lags a step would overshoot and swing about it for ever).
 
-Why it cannot fail: the state at rest at the neutral pose passes the checks, and if the state
-passes them, so does the brake: speeds fall, each deceleration is gamma |v_i| / dt <= a_b <= the
-acceleration limit, and with V' = V - a_b dt and v_i' = v_i V' / V the distance left,
+Why it cannot fail: the state at rest at the neutral pose passes the checks of position, velocity,
+acceleration and viability, and if the state passes them, so does the brake (which is taken
+whatever the approach check says: that one only shapes how a blend closes in): speeds fall, each
+deceleration is gamma |v_i| / dt <= a_b <= the acceleration limit, and with V' = V - a_b dt and
+v_i' = v_i V' / V the distance left,
 ``d_i - v_i' dt >= |v_i| V / (2 a_b) - |v_i'| dt``, is at least ``|v_i'| V' / (2 a_b)`` because
 ``(V^2 - V'^2) / (2 a_b) = dt (V + V') / 2 >= V' dt``. The forward kinematics of the brake legs
 is solved to 1e-12 m, so the brake pose's set-points are the brake legs.
@@ -100,7 +102,7 @@ class Envelope:
         self.max_acceleration_m_s2 = limits.max_acceleration_m_s2
         self.braking_m_s2 = config.braking_m_s2
         self.dt_s = 1.0 / sample_rate_hz
-        self.reset(np.concatenate([geometry.neutral_position_m, np.zeros(3)]))
+        self.reset(geometry.neutral_pose)
 
     def reset(self, pose: np.ndarray) -> None:
         """Start at rest at ``pose`` [m, rad] (6,), which must be inside the envelope."""
@@ -148,8 +150,8 @@ class Envelope:
                                            guess[:3], guess[3:])
         return np.concatenate([position, rpy])
 
-    def step(self, desired: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-        """The next pose inside the envelope, towards ``desired`` (6,) [m, rad].
+    def step(self, desired: np.ndarray, desired_legs: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, float]:
+        """The next pose inside the envelope, towards ``desired`` (6,) [m, rad] (``desired_legs``: its IK, if known).
 
         Returns
         -------
@@ -164,7 +166,8 @@ class Envelope:
         brake = None
         if not np.all(np.isfinite(desired)):  # nothing to move towards: brake to rest where it is
             desired = brake = self._brake()
-        desired_legs = inverse_kinematics(self.geometry, desired[:3], desired[3:])
+        if desired_legs is None or brake is not None:
+            desired_legs = inverse_kinematics(self.geometry, desired[:3], desired[3:])
         desired_rates = (desired_legs - self._desired_legs) / self.dt_s
         self._desired_legs = desired_legs
         if self._passes(desired_legs[None], desired_legs, desired_rates)[0]:

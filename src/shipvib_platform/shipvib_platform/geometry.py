@@ -171,6 +171,11 @@ class HexapodGeometry:
         """Neutral position [m] of the top-frame origin in ``platform_base``, shape (3,)."""
         return _readonly(np.array([0.0, 0.0, self.neutral_height_m]))
 
+    @cached_property
+    def neutral_pose(self) -> np.ndarray:
+        """Neutral pose: the neutral position [m] and zero roll, pitch, yaw [rad], shape (6,)."""
+        return _readonly(np.concatenate([self.neutral_position_m, np.zeros(3)]))
+
 
 #: How the legs' mass is modelled (``HexapodMass.leg_model``).
 LEG_MODELS = ("cylinder-rod", "lumped")

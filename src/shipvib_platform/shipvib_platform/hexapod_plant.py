@@ -11,7 +11,8 @@ The k-th set-point takes its time, and the feed-forward its reference pose, from
 In realtime mode the plant watches its set-points on the wall clock: when none came for
 ``setpoint_timeout_s`` before the run's last sample, it parks (``parking``: back to the neutral
 pose along the engage/park generator, inside the envelope of :class:`EnvelopeConfig`), publishing
-one sample per sample period, and ignores set-points that come after. In lockstep the set-points
+one sample per sample period of wall time (at ``realtime_factor``), and ignores set-points that come
+after. In lockstep the set-points
 are the plant's clock: while none comes, no time passes.
 """
 
@@ -67,7 +68,8 @@ class HexapodPlantNode(Node):
         self.create_subscription(PoseStamped, contract.PLATFORM_REFERENCE, self.pairer.stamped, DATA_QOS)
         self.create_subscription(Float64MultiArray, contract.LEG_SETPOINTS, self.pairer.data, DATA_QOS)
         if settings.mode == "realtime" and settings.setpoint_timeout_s > 0.0:
-            self.create_timer(1e-9 * self.period_ns, lambda: self.on_tick(time.monotonic()),
+            wall_period_s = 1e-9 * self.period_ns / settings.realtime_factor  # the run's pace: one sample per tick
+            self.create_timer(wall_period_s, lambda: self.on_tick(time.monotonic()),
                               clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def on_sample(self, reference: PoseStamped, setpoints: Float64MultiArray) -> None:

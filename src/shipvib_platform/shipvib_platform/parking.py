@@ -17,6 +17,9 @@ from .engagement import ParkTrajectory
 from .envelope import Envelope
 from .sampling import SampledPlant
 
+#: How long past its time a park may go on to reach the neutral pose at rest [s].
+OVERTIME_S = 10.0
+
 
 class Parking:
     """Drives a :class:`SampledPlant` from its last reference to the neutral pose, one sample per :meth:`step`.
@@ -36,15 +39,21 @@ class Parking:
     def __init__(self, plant: SampledPlant, envelope: Envelope, park_s: float, period_ns: int) -> None:
         last, previous = plant.last_references
         self.plant, self.envelope, self.period_ns, self.park_s = plant, envelope, period_ns, park_s
-        neutral = np.concatenate([plant.plant.hexapod.geometry.neutral_position_m, np.zeros(3)])
-        self.trajectory = ParkTrajectory(last, (last - previous) / (period_ns * 1e-9), neutral, park_s)
+        self.neutral = plant.plant.hexapod.geometry.neutral_pose
+        self.trajectory = ParkTrajectory(last, (last - previous) / (period_ns * 1e-9), self.neutral, park_s)
         envelope.resume(last, previous)
         self.start_ns = self.t_ns = plant.t_ns
 
     @property
     def done(self) -> bool:
-        """The park's time is over: the set-point is the neutral pose at rest."""
-        return (self.t_ns - self.start_ns) * 1e-9 >= self.park_s
+        """The park is over: its time has passed and the set-point is the neutral pose at rest.
+
+        (Or ``OVERTIME_S`` more have passed: a safeguard, never reached when the park starts inside
+        the envelope, as the envelope's approach converges.)
+        """
+        elapsed = (self.t_ns - self.start_ns) * 1e-9
+        at_rest = np.array_equal(self.envelope.pose, self.neutral) and not self.envelope.leg_rates_m_s.any()
+        return elapsed >= self.park_s and (at_rest or elapsed >= self.park_s + OVERTIME_S)
 
     def step(self) -> int:
         """Advance the plant one sample along the park; that sample's time [ns]."""

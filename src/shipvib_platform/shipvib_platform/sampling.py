@@ -16,7 +16,7 @@ import numpy as np
 
 from shipvib_common.constants import STANDARD_GRAVITY_M_S2
 from shipvib_common.errors import ConfigError, DivergedError
-from shipvib_common.run_timing import duration_param, mode_param
+from shipvib_common.run_timing import duration_param, mode_param, realtime_factor_param
 from shipvib_common.schema import Config, param
 from shipvib_platform.actuator import ActuatorLimits, DriveModel
 from shipvib_platform.controller import ControllerSettings, build_controller
@@ -45,14 +45,21 @@ class PlantSettings(Config):
     gravity_m_s2: float = param(STANDARD_GRAVITY_M_S2, "gravity acting on the top platform [m/s^2] (0: diagnostics)",
                                 "m/s^2", low=0.0, high=100.0)
     setpoint_timeout_s: float = param(1.0, "realtime mode: park when no set-point came for this long [s of wall "
-                                      "time] (0: never)", "s", low=0.0, high=3600.0)
+                                      "time] (0: never)", "s", low=0.0, high=3600.0,
+                                      rule="0 or at least 10 sample periods of wall time")
     setpoint_park_s: float = param(5.0, "park on lost set-points: back to the neutral pose over this time [s]", "s",
-                                   low=0.0, high=600.0, low_open=True)
+                                   low=1.0, high=600.0)
     mode: str = mode_param()
+    realtime_factor: float = realtime_factor_param()
     duration_s: float = duration_param()
 
     def check(self) -> None:
-        """The plant integrates a whole number of control periods per set-point."""
+        """A whole number of control periods per set-point; a watchdog longer than 10 wall sample periods."""
+        wall_period_s = 1.0 / (self.sample_rate_hz * self.realtime_factor)
+        if self.mode == "realtime" and 0.0 < self.setpoint_timeout_s < 10.0 * wall_period_s:
+            raise ConfigError(f"setpoint_timeout_s must be 0 or at least 10 sample periods of wall time, 10 / "
+                              f"(sample_rate_hz * realtime_factor) = {10.0 * wall_period_s:g} s, got "
+                              f"{self.setpoint_timeout_s!r}")
         ratio = self.control_rate_hz / self.sample_rate_hz
         if ratio < 1.0 or abs(ratio - round(ratio)) > 1e-9 * ratio:
             raise ConfigError(

@@ -2,7 +2,8 @@
 
 Reference numbers: the eMotion-1500 geometry (``geometry.emotion_1500``, seed sec. 3.3: stroke
 0.62 m), the leg limits of ``ActuatorLimits`` (0.6 m/s, 10 m/s^2, actuator module docstring) and
-the envelope's defaults (``EnvelopeConfig``: margin 0.02 m, braking 2 m/s^2). The rates and
+a margin of 0.02 m chosen for the examples (the default is 0.05 m) and the default braking of
+2 m/s^2 (``EnvelopeConfig``). The rates and
 accelerations are recomputed here as the backward differences of the returned set-points at the
 sample period, the plant's view (envelope module docstring), starting from rest at neutral.
 """

@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 
 from shipvib_common.errors import ConfigError
-from shipvib_common.run_timing import duration_param, mode_param, sample_count
+from shipvib_common.run_timing import duration_param, mode_param, realtime_factor_param, sample_count
 from shipvib_common.schema import Config, param
 
 
@@ -26,7 +26,7 @@ class RunConfig(Config):
     sample_rate_hz: float = param(100.0, "samples per simulated second [Hz]", "Hz", low=1.0, high=10_000.0,
                                   rule="dividing 1 s into whole ns")
     duration_s: float = duration_param()
-    realtime_factor: float = param(1.0, "realtime mode: simulated seconds per wall second [-]", low=0.01, high=100.0)
+    realtime_factor: float = realtime_factor_param()
     lockstep_window: int = param(16, "lockstep: samples in flight through the graph (1: strict step by step; at most "
                                  "half the QoS depth of 100)", low=1, high=50)
     wait_for_recorder: bool = param(False, "start once the recorder latched /shipvib/recorder_ready; in lockstep, "

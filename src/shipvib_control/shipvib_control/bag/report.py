@@ -47,7 +47,7 @@ MIN_REFERENCE_POSITION_RMS_M = 1e-3
 MIN_REFERENCE_ORIENTATION_RMS_RAD = np.deg2rad(0.01)
 
 #: The platform's neutral pose (top-frame origin in platform_base, level) [m, rad]: /platform/conditioning's zero.
-NEUTRAL_POSE = np.concatenate([emotion_1500().geometry.neutral_position_m, np.zeros(3)])
+NEUTRAL_POSE = emotion_1500().geometry.neutral_pose
 #: Engagement at or above this is fully engaged (the weight is 1 within rounding).
 ENGAGED = 1.0 - 1e-9
 

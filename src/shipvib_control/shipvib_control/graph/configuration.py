@@ -28,8 +28,8 @@ QOS_OVERRIDES_PREFIX = "qos_overrides."
 #: Parameters of the one run or the one platform: every node that declares one must run with the same value
 #: (graph.yaml sets them in ``/**``): the run's pacing, sample rate and length, the legs' limits, which the
 #: plant enforces, and the envelope, which the conditioner keeps and the plant's park on lost set-points too.
-RUN_WIDE = ("mode", "sample_rate_hz", "duration_s", "max_force_n", "max_velocity_m_s", "max_acceleration_m_s2",
-            "leg_margin_m", "braking_m_s2")
+RUN_WIDE = ("mode", "realtime_factor", "sample_rate_hz", "duration_s", "max_force_n", "max_velocity_m_s",
+            "max_acceleration_m_s2", "leg_margin_m", "braking_m_s2")
 
 #: A parameter source: a file path, or (name, sections) built in memory (the launcher's overrides).
 Sections = Mapping[str, Mapping[str, Any]]

@@ -344,6 +344,12 @@ def _replay_sources(args: argparse.Namespace, graph: tuple[NodeSpec, ...]) -> So
     sections = {k: dict(v["ros__parameters"]) for k, v in sections.items()}
     rate = playback.sample_rate_hz()
     span_s = (playback.end_ns - playback.start_ns) / NS_PER_S  # the run's end: the bag's last stamp
+    try:
+        longer = args.duration is not None and float(args.duration) > span_s
+    except ValueError:
+        longer = False  # not a number: refused with the option's own message
+    if longer:  # the conditioner would park after the last sample played
+        raise ConfigError(f"--duration {args.duration}: a replay is at most the bag's {span_s:g} s")
     for node in graph:
         declared = {f for c in node.config_classes() for f in specs(c)}
         if "sample_rate_hz" in declared:

@@ -70,7 +70,8 @@ class GraphConfig:
     def with_duration(self, duration_s: float) -> GraphConfig:
         """The same run, ``duration_s`` long (the wave generator ends it there, the conditioner parks there)."""
         return dataclasses.replace(self, run=dataclasses.replace(self.run, duration_s=duration_s),
-                                   conditioner=dataclasses.replace(self.conditioner, duration_s=duration_s))
+                                   conditioner=dataclasses.replace(self.conditioner, duration_s=duration_s),
+                                   plant=dataclasses.replace(self.plant, duration_s=duration_s))
 
 
 def run_offline(config: GraphConfig) -> RunRecord:
