@@ -12,8 +12,7 @@ In realtime mode the plant watches its set-points on the wall clock: when none c
 ``setpoint_timeout_s`` before the run's last sample, it parks (``parking``: back to the neutral
 pose along the engage/park generator, inside the envelope of :class:`EnvelopeConfig`), publishing
 one sample per sample period of wall time (at ``realtime_factor``), and ignores set-points that come
-after. In lockstep the set-points
-are the plant's clock: while none comes, no time passes.
+after. In lockstep the set-points are the plant's clock: while none comes, no time passes.
 """
 
 from __future__ import annotations
