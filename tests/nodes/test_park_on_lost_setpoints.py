@@ -120,4 +120,5 @@ def test_a_watchdog_shorter_than_ten_wall_sample_periods_is_refused():
                                           r"time, 10 / \(sample_rate_hz \* realtime_factor\) = 10 s, got 1.0"):
         PlantSettings(mode="realtime", realtime_factor=0.01, setpoint_timeout_s=1.0)
     assert PlantSettings(mode="realtime", realtime_factor=0.01, setpoint_timeout_s=10.0).setpoint_timeout_s == 10.0
-    assert PlantSettings(mode="lockstep", realtime_factor=0.01, setpoint_timeout_s=1.0)  # no watchdog in lockstep
+    # no watchdog in lockstep: any timeout is accepted
+    assert PlantSettings(mode="lockstep", realtime_factor=0.01, setpoint_timeout_s=1.0).setpoint_timeout_s == 1.0

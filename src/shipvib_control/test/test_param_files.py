@@ -68,4 +68,6 @@ def test_a_run_wide_parameter_set_for_one_node_only_is_refused(tmp_path, section
                                          rf"/\*\*\), got .*{section} "):
         check_param_files([PARAMS / "graph.yaml", path])
     path.write_text(f"/**:\n  ros__parameters:\n    {name}: {value}\n")
-    assert check_param_files([PARAMS / "graph.yaml", path])
+    values = {node: getattr(c, name) for node, configs in check_param_files([PARAMS / "graph.yaml", path]).items()
+              for c in configs if hasattr(c, name)}
+    assert len(values) >= 2 and set(values.values()) == {value}  # every node that declares it runs with it

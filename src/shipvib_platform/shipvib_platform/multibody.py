@@ -381,23 +381,26 @@ def control_period(x: np.ndarray, command: np.ndarray, joints: np.ndarray, top: 
 
 @njit(cache=True)
 def _leg(x: np.ndarray, r: tuple, joints: np.ndarray, i: int) -> tuple:
-    """R b_i, the leg vector l_i = p + R b_i - a_i (seed eq. (16)) and its length, as a 7-tuple."""
+    """Leg i at the state ``x`` as (q, l, length, omega x q).
+
+    q = R b_i, the leg vector l = p + R b_i - a_i (seed eq. (16)), its length, and omega x R b_i (the
+    top joint's velocity relative to the top origin's).
+    """
     bx, by, bz = joints[i, 3], joints[i, 4], joints[i, 5]
     qx = r[0] * bx + r[1] * by + r[2] * bz
     qy = r[3] * bx + r[4] * by + r[5] * bz
     qz = r[6] * bx + r[7] * by + r[8] * bz
     lx, ly, lz = x[0] + qx - joints[i, 0], x[1] + qy - joints[i, 1], x[2] + qz - joints[i, 2]
-    return qx, qy, qz, lx, ly, lz, math.sqrt(lx * lx + ly * ly + lz * lz)
+    return ((qx, qy, qz), (lx, ly, lz), math.sqrt(lx * lx + ly * ly + lz * lz),
+            _cross(x[10], x[11], x[12], qx, qy, qz))
 
 
 @njit(cache=True)
 def leg_motion(x: np.ndarray, joints: np.ndarray, lengths: np.ndarray, rates: np.ndarray) -> None:
     """Leg lengths L [m] and rates L_dot [m/s] at the state ``x`` (seed eq. (16) and its rate)."""
     r = _rotation(x)
-    wx, wy, wz = x[10], x[11], x[12]
     for i in range(joints.shape[0]):
-        qx, qy, qz, lx, ly, lz, length = _leg(x, r, joints, i)
-        wq = _cross(wx, wy, wz, qx, qy, qz)
+        _, (lx, ly, lz), length, wq = _leg(x, r, joints, i)
         lengths[i] = length
         rates[i] = (lx * (x[7] + wq[0]) + ly * (x[8] + wq[1]) + lz * (x[9] + wq[2])) / length
 
@@ -429,9 +432,8 @@ def leg_accelerations(x: np.ndarray, dx: np.ndarray, joints: np.ndarray, out: np
     r = _rotation(x)
     wx, wy, wz = x[10], x[11], x[12]
     for i in range(joints.shape[0]):
-        qx, qy, qz, lx, ly, lz, length = _leg(x, r, joints, i)
+        (qx, qy, qz), (lx, ly, lz), length, wq = _leg(x, r, joints, i)
         u = (lx / length, ly / length, lz / length)
-        wq = _cross(wx, wy, wz, qx, qy, qz)
         vb = (x[7] + wq[0], x[8] + wq[1], x[9] + wq[2])
         aq = _cross(dx[10], dx[11], dx[12], qx, qy, qz)
         ww = _cross(wx, wy, wz, wq[0], wq[1], wq[2])
