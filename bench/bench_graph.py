@@ -1,7 +1,9 @@
 """Graph benchmark: the lockstep graph in one process vs the offline runner, side by side.
 
 Both compute the same samples (the graph test proves they are equal); the ratio is the
-cost of the ROS layer. Prints simulated seconds per wall second for each and their ratio.
+cost of the ROS layer. Prints simulated seconds per wall second for each and their ratio, and
+the graph's speed without the scene node (one process: the scene's whole cost falls on the
+graph's one core here, its worst case; in a launched run it has a process of its own).
 ``python bench/bench_graph.py [DURATION_S]``. No thresholds.
 """
 
@@ -13,6 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from shipvib_common.manifest import GRAPH
 from shipvib_control.graph.domain import domain_environment
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -37,13 +40,19 @@ def main(duration_s: float = 30.0) -> dict:
         t0 = time.perf_counter()
         state = run_graph_in_process(files, Path(tmp) / "bag")
         graph_s = time.perf_counter() - t0
-    assert state["done"], "graph run did not complete"
+        t0 = time.perf_counter()
+        sceneless = run_graph_in_process(files, Path(tmp) / "bag-sceneless",
+                                         graph=tuple(n for n in GRAPH if n.name != "scene"))
+        sceneless_s = time.perf_counter() - t0
+    assert state["done"] and sceneless["done"], "graph run did not complete"
     results = {
         "simulated_s": duration_s,
         "samples": config.run.n_samples,
         "offline_sim_s_per_wall_s": duration_s / offline_s,
         "graph_sim_s_per_wall_s": duration_s / graph_s,
         "offline_over_graph_speed": graph_s / offline_s,
+        "graph_without_scene_sim_s_per_wall_s": duration_s / sceneless_s,
+        "scene_share_of_graph_time": 1.0 - sceneless_s / graph_s,
     }
     for key, value in results.items():
         print(f"  {key:28s} {value:.4g}" if isinstance(value, float) else f"  {key:28s} {value}")

@@ -25,6 +25,8 @@ setup(
             'shipvib-run = shipvib_control.graph.launcher:main',
             'shipvib-motion = shipvib_control.motion.cli:main',
             'shipvib-play = shipvib_control.bag.player:main',
+            'scene = shipvib_control.scene.scene_node:main',
+            'live_view = shipvib_control.view.live_view:main',
         ],
     },
 )

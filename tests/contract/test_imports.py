@@ -20,7 +20,8 @@ ADAPTERS = {
     "shipvib_common.parameters",  # ROS parameter declaration and descriptors
     "shipvib_common.qos",  # rclpy QoS profiles
     "shipvib_common.multiarray",  # std_msgs Float64MultiArray builders and parsers
-    "shipvib_common.pose",  # geometry_msgs PoseStamped conversion
+    "shipvib_common.pose",  # geometry_msgs PoseStamped conversion, the legs' sensor_msgs JointState
+    "shipvib_control.scene.messages",  # the scene's markers and inputs (visualization_msgs, geometry_msgs, std_msgs)
     "shipvib_control.bag.reader",  # parses bag messages with the multiarray helpers
     "shipvib_control.bag.stream",  # the same, sample by sample
     "shipvib_control.graph.inprocess",  # spins the nodes in one process

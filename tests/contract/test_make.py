@@ -29,3 +29,18 @@ def test_every_run_variable_maps_to_a_launcher_option_and_back():
     for variable, flag in flags.items():
         forms = (f"{flag} $({variable})", f'{flag} "$({variable})"', f"{flag} $(f)")
         assert any(form in text for form in forms), (variable, flag)
+
+
+def test_view_is_empty_0_or_1_and_anything_else_is_refused_before_the_shell_sees_it():
+    for view in ("1; echo INJECTED", "1 2", "1 1", "2", "yes"):
+        result = subprocess.run(["make", "-n", "run", f"VIEW={view}"], cwd=ROOT, capture_output=True, text=True,
+                                timeout=60)
+        assert result.returncode != 0, view
+        assert f"VIEW must be empty, 0 or 1, got '{view}'" in result.stderr, result.stderr
+        assert "INJECTED" not in result.stdout and "run_graph.sh" not in result.stdout
+    for view, args in (("1", "--view 1 "), ("0", "--view 0 "), ("", "")):
+        result = subprocess.run(["make", "-n", "run", f"VIEW={view}"], cwd=ROOT, capture_output=True, text=True,
+                                timeout=60)
+        assert result.returncode == 0, result.stderr
+        (line,) = [x for x in result.stdout.splitlines() if "run_graph.sh" in x]
+        assert (args in line) if view else ("--view" not in line), line

@@ -8,14 +8,16 @@ import numpy as np
 import pytest
 from rclpy.parameter import Parameter
 from rclpy.serialization import serialize_message
+from rosbags.rosbag2 import Reader
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import UInt64
+from visualization_msgs.msg import Marker, MarkerArray
 
 from shipvib_common import contract
 from shipvib_common.multiarray import labelled_table, labelled_vector
-from shipvib_common.pose import accel_stamped, pose_stamped, stamp_from_ns, twist_stamped
+from shipvib_common.pose import accel_stamped, leg_joint_state, pose_stamped, stamp_from_ns, twist_stamped
 from shipvib_control.bag.reader import read_run
-from shipvib_control.bag.recorder import Recorder
+from shipvib_control.bag.recorder import DEFAULT_TOPICS, Recorder
 from shipvib_control.bag.sink import BagSink, bag_qos
 
 N = 3
@@ -38,6 +40,9 @@ def sample_messages(k: int, with_point: bool = True) -> dict:
                                            "leg"),
         contract.PLATFORM_CONDITIONING: labelled_table(np.full((len(contract.CONDITIONING_FIELDS), 6), float(k)),
                                                        contract.CONDITIONING_FIELDS, "axis"),
+        contract.JOINT_STATES: leg_joint_state(t_ns, np.zeros((len(contract.LEG_STATE_FIELDS), 6))),
+        contract.TRACKING_ERROR: labelled_table(np.zeros((len(contract.TRACKING_ERROR_FIELDS), 3)),
+                                                contract.TRACKING_ERROR_FIELDS, "component"),
     }
     if with_point:
         msgs[contract.SHIP_POINT_POSE] = pose_stamped(t_ns, contract.WORLD_FRAME, ship + [5.0, 0.0, 2.0],
@@ -49,7 +54,9 @@ def sample_messages(k: int, with_point: bool = True) -> dict:
 
 def test_the_point_topics_are_recorded_and_read_back(context, tmp_path):
     bag = tmp_path / "bag"
-    recorder = Recorder(context=context, parameter_overrides=[Parameter("bag_path", value=str(bag))])
+    unseen = [t for t in DEFAULT_TOPICS if t != contract.SCENE_MARKERS]  # no scene in this run
+    recorder = Recorder(context=context, parameter_overrides=[Parameter("bag_path", value=str(bag)),
+                                                              Parameter("record_topics", value=unseen)])
     try:
         for k in range(N):
             for topic, msg in sample_messages(k).items():
@@ -67,6 +74,51 @@ def test_the_point_topics_are_recorded_and_read_back(context, tmp_path):
     np.testing.assert_array_equal(record.point_omega_rad_s, np.hstack([0.0 * k, k, np.full((N, 1), 0.5)]))
     np.testing.assert_array_equal(record.point_acceleration_m_s2, np.hstack([-k, np.full((N, 1), 0.25), 0.0 * k]))
     np.testing.assert_array_equal(record.point_alpha_rad_s2, np.hstack([k / 7, 0.0 * k, np.ones((N, 1))]))
+
+
+def test_the_recorder_waits_for_the_scene_of_every_due_sample(context, tmp_path):
+    """With the scene in the run, the bag closes once the scene of each due sample is in (here t = 0 only)."""
+    recorder = Recorder(context=context, parameter_overrides=[Parameter("bag_path", value=str(tmp_path / "bag"))])
+    try:
+        for k in range(N):  # 0, 10, 20 ms: at the scene's default 10 Hz only t = 0 is due
+            for topic, msg in sample_messages(k).items():
+                recorder._on_message(topic, serialize_message(msg))
+        recorder._on_message(contract.RUN_COMPLETE, serialize_message(UInt64(data=N)))
+        assert recorder.held() == N and not recorder.done.done()  # every sample, but not the scene yet
+        scene = MarkerArray(markers=[Marker()])
+        scene.markers[0].header.stamp = stamp_from_ns(0)
+        recorder._on_message(contract.SCENE_MARKERS, serialize_message(scene))
+        assert recorder.done.done() and recorder.exit_code == 0
+    finally:
+        recorder.destroy_node()
+
+
+def test_a_scene_that_does_not_come_is_a_warning_after_the_grace_not_a_loss(context, tmp_path, monkeypatch):
+    from types import SimpleNamespace
+
+    import shipvib_control.bag.recorder as recorder_module
+
+    clock = [100.0]  # the recorder's wall clock [s], driven by hand
+    monkeypatch.setattr(recorder_module, "time", SimpleNamespace(monotonic=lambda: clock[0],
+                                                                 strftime=recorder_module.time.strftime,
+                                                                 gmtime=recorder_module.time.gmtime))
+    recorder = Recorder(context=context, parameter_overrides=[Parameter("bag_path", value=str(tmp_path / "bag"))])
+    try:
+        for k in range(N):
+            for topic, msg in sample_messages(k).items():
+                recorder._on_message(topic, serialize_message(msg))
+        recorder._on_message(contract.RUN_COMPLETE, serialize_message(UInt64(data=N)))
+        clock[0] += recorder_module.SCENE_GRACE_S - 0.1
+        recorder._poll()
+        assert not recorder.done.done()  # still within the grace
+        clock[0] += 0.2
+        recorder._poll()
+        assert recorder.done.done() and recorder.exit_code == 0  # closed, the run not failed
+    finally:
+        recorder.destroy_node()
+    with Reader(tmp_path / "bag") as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts[contract.SCENE_MARKERS] == 0 and counts[contract.PLATFORM_POSE] == N
 
 
 def test_a_bag_without_the_point_topics_reads_with_empty_point_signals(tmp_path):

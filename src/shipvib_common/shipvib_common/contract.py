@@ -58,6 +58,35 @@ SHIP_POINT_TOPICS = (SHIP_POINT_POSE, SHIP_POINT_TWIST, SHIP_POINT_ACCEL)
 
 HULL_POINT_FIELDS = ("x_m", "y_m")
 
+# What a ROS user looks at: typed and named leg data, the tracking error, a 3D scene and TF.
+JOINT_STATES = "/platform/joint_states"  # sensor_msgs/JointState: the legs, stamped like /platform/pose
+#: Joint names of /platform/joint_states: position = leg length [m], velocity [m/s], effort = the force the
+#: leg's drive delivers [N] (the rows length_m, velocity_m_s and force_n of /platform/leg_state).
+JOINT_NAMES = tuple(f"leg_{i}" for i in range(1, N_LEGS + 1))
+TRACKING_ERROR = "/platform/tracking_error"  # Float64MultiArray: actual minus reference, one per /platform/pose
+#: Rows of /platform/tracking_error (columns x, y, z: label ``component``), all in ``platform_base``:
+#: ``position_m`` the position error p_actual - p_reference [m]; ``rotation_rad`` the rotation vector
+#: (axis times angle) of R_actual R_reference^T [rad], whose norm is the report's orientation error;
+#: ``euler_rad`` the roll, pitch and yaw of the actual pose minus the reference's, wrapped to (-pi, pi] [rad].
+TRACKING_ERROR_FIELDS = ("position_m", "rotation_rad", "euler_rad")
+HULL_BOX = "/ship/hull_box"  # latched Float64MultiArray: the hull's box (fields HULL_BOX_FIELDS, one item)
+#: Rows of /ship/hull_box: length, beam and depth (keel to deck) of the box hull, and the CG above the keel [m].
+HULL_BOX_FIELDS = ("length_m", "beam_m", "height_m", "kg_m")
+SCENE_MARKERS = "/scene/markers"  # visualization_msgs/MarkerArray: the 3D scene, at a reduced rate
+TF = "/tf"  # tf2_msgs/TFMessage: in the bag only (the recorder writes it from the poses it records)
+TF_STATIC = "/tf_static"  # tf2_msgs/TFMessage: in the bag only, at t = 0: world -> lab -> platform_base
+
+SHIP_FRAME = "ship"  # the ship's CG, body axes (FLU): world -> ship is /ship/pose
+SHIP_POINT_FRAME = "ship_point"  # the point on board: world -> ship_point is /ship/point/pose
+LAB_FRAME = "lab"  # the laboratory floor where the platform stands, fixed in world
+PLATFORM_TOP_FRAME = "platform_top"  # the top frame as it is: platform_base -> platform_top is /platform/pose
+PLATFORM_REFERENCE_FRAME = "platform_reference"  # the top frame as asked: /platform/reference
+#: world -> lab, fixed: the laboratory floor on the still-water plane, 25 m to starboard of the ship's mean CG,
+#: axes parallel to world's, so that the ship and the platform show side by side in one 3D view [m].
+LAB_IN_WORLD_M = (0.0, -25.0, 0.0)
+#: lab -> platform_base, fixed: the platform's base frame at the lab's origin, axes parallel [m].
+PLATFORM_BASE_IN_LAB_M = (0.0, 0.0, 0.0)
+
 #: Message type of every recorded topic.
 TOPIC_TYPES = {
     CLOCK: "rosgraph_msgs/msg/Clock",
@@ -74,16 +103,28 @@ TOPIC_TYPES = {
     SHIP_POINT_TWIST: "geometry_msgs/msg/TwistStamped",
     SHIP_POINT_ACCEL: "geometry_msgs/msg/AccelStamped",
     PLATFORM_CONDITIONING: "std_msgs/msg/Float64MultiArray",
+    JOINT_STATES: "sensor_msgs/msg/JointState",
+    TRACKING_ERROR: "std_msgs/msg/Float64MultiArray",
+    HULL_BOX: "std_msgs/msg/Float64MultiArray",
+    SCENE_MARKERS: "visualization_msgs/msg/MarkerArray",
+    TF: "tf2_msgs/msg/TFMessage",
+    TF_STATIC: "tf2_msgs/msg/TFMessage",
 }
 
-#: The seven contract topics, the three of the point on board and the conditioner's account carry one message
-#: per sample of a run.
+#: Topics the recorder writes itself, from what it records (nothing publishes them on the graph).
+SYNTHESISED_TOPICS = (RUN_PARAMETERS, TF, TF_STATIC)
+#: Recorded topics with one message that late subscribers still get (LATCHED_QOS; in the bag at t = 0 but the
+#: run's end).
+LATCHED_TOPICS = frozenset({HULL_POINTS, HULL_BOX, RUN_COMPLETE, RUN_PARAMETERS, TF_STATIC})
+
+#: The seven contract topics, the three of the point on board, the conditioner's account, the joint states and
+#: the tracking error carry one message per sample of a run.
 PER_SAMPLE_TOPICS = (
     CLOCK, WAVE_ELEVATION, SHIP_POSE, PLATFORM_REFERENCE, LEG_SETPOINTS, PLATFORM_POSE, LEG_STATE,
-    *SHIP_POINT_TOPICS, PLATFORM_CONDITIONING,
+    *SHIP_POINT_TOPICS, PLATFORM_CONDITIONING, JOINT_STATES, TRACKING_ERROR,
 )
 
 #: A Float64MultiArray has no header: its k-th message takes the stamp of the k-th message
 #: of the stamped topic published with it by the same node for the same sample.
 STAMP_SIBLING = {WAVE_ELEVATION: CLOCK, LEG_SETPOINTS: PLATFORM_REFERENCE, LEG_STATE: PLATFORM_POSE,
-                 PLATFORM_CONDITIONING: PLATFORM_REFERENCE}
+                 PLATFORM_CONDITIONING: PLATFORM_REFERENCE, TRACKING_ERROR: PLATFORM_POSE}

@@ -48,6 +48,9 @@ class NodeSpec:
         Topics it subscribes to and publishes.
     ends_run : bool
         Its exit (status 0) means the run is over: the recorder, once the bag is closed.
+    optional : bool
+        A viewer the run does not need: its exit, whatever its status, is reported and leaves the run
+        going (the run's exit status does not change).
     """
 
     name: str
@@ -58,6 +61,7 @@ class NodeSpec:
     inputs: tuple[str, ...] = ()
     outputs: tuple[str, ...] = ()
     ends_run: bool = False
+    optional: bool = False
 
     def config_classes(self) -> tuple[type, ...]:
         """The configuration dataclasses (imported now)."""
@@ -92,9 +96,16 @@ GRAPH: tuple[NodeSpec, ...] = (
     NodeSpec(
         "recorder", "shipvib_control", "recorder", "shipvib_control.bag.recorder:Recorder",
         ("shipvib_control.bag.recorder_config:RecorderConfig",),
-        inputs=tuple(t for t in contract.TOPIC_TYPES if t != contract.RUN_PARAMETERS),
+        inputs=tuple(t for t in contract.TOPIC_TYPES if t not in contract.SYNTHESISED_TOPICS),
         outputs=(contract.RECORDER_READY, contract.RECORDED),
         ends_run=True,
+    ),
+    NodeSpec(
+        "scene", "shipvib_control", "scene", "shipvib_control.scene.scene_node:SceneNode",
+        ("shipvib_control.scene.config:SceneConfig",),
+        inputs=(contract.PLATFORM_POSE, contract.HULL_BOX, contract.WAVE_ELEVATION, contract.HULL_POINTS,
+                contract.RUN_COMPLETE),
+        outputs=(contract.SCENE_MARKERS,),
     ),
     NodeSpec(
         "hexapod_plant", "shipvib_platform", "hexapod_plant", "shipvib_platform.hexapod_plant:HexapodPlantNode",
@@ -102,7 +113,7 @@ GRAPH: tuple[NodeSpec, ...] = (
          "shipvib_platform.pid:PidGains", "shipvib_platform.actuator:ActuatorLimits",
          "shipvib_platform.actuator:DriveModel", "shipvib_platform.envelope:EnvelopeConfig"),
         inputs=(contract.PLATFORM_REFERENCE, contract.LEG_SETPOINTS),
-        outputs=(contract.PLATFORM_POSE, contract.LEG_STATE),
+        outputs=(contract.PLATFORM_POSE, contract.LEG_STATE, contract.JOINT_STATES, contract.TRACKING_ERROR),
     ),
     NodeSpec(
         "signal_conditioner", "shipvib_control", "signal_conditioner",
@@ -116,7 +127,7 @@ GRAPH: tuple[NodeSpec, ...] = (
         "ship_motion", "shipvib_ship", "ship_motion", "shipvib_ship.ship_motion:ShipMotionNode",
         ("shipvib_ship.config:ShipConfig",),
         inputs=(contract.CLOCK, contract.WAVE_ELEVATION),
-        outputs=(contract.SHIP_POSE, *contract.SHIP_POINT_TOPICS, contract.HULL_POINTS),
+        outputs=(contract.SHIP_POSE, *contract.SHIP_POINT_TOPICS, contract.HULL_POINTS, contract.HULL_BOX),
     ),
     NodeSpec(
         "wave_generator", "shipvib_waves", "wave_generator", "shipvib_waves.wave_generator:WaveGenerator",
@@ -131,14 +142,30 @@ PLAYER = NodeSpec(
     "player", "shipvib_control", "shipvib-play", "shipvib_control.bag.player:Player",
     ("shipvib_control.bag.player:PlayerConfig",),
     inputs=(contract.PLATFORM_POSE, contract.RECORDER_READY, contract.RECORDED),
-    outputs=(contract.CLOCK, contract.SHIP_POSE, contract.RUN_COMPLETE),
+    outputs=(contract.CLOCK, contract.SHIP_POSE, contract.HULL_BOX, contract.RUN_COMPLETE),
 )
 
 #: A replay: the platform's side of the graph driven by the player (the same nodes, the same start order).
 REPLAY_GRAPH: tuple[NodeSpec, ...] = (
-    *(spec for spec in GRAPH if spec.name in ("recorder", "hexapod_plant", "signal_conditioner")),
+    *(spec for spec in GRAPH if spec.name in ("recorder", "scene", "hexapod_plant", "signal_conditioner")),
     PLAYER,
 )
 
-#: Every node the manifest knows (the run's graph and the player).
-ALL_NODES: tuple[NodeSpec, ...] = (*GRAPH, PLAYER)
+#: The live view (``--view``): a Foxglove WebSocket server on localhost forwarding the graph's topics and
+#: frames. Not part of a run unless asked for; it records nothing and paces nothing, and a run goes on
+#: without it if it fails (optional).
+LIVE_VIEW = NodeSpec(
+    "live_view", "shipvib_control", "live_view", "shipvib_control.view.live_view:LiveView",
+    ("shipvib_control.view.config:ViewConfig",),
+    inputs=tuple(t for t in contract.TOPIC_TYPES if t not in contract.SYNTHESISED_TOPICS),
+    optional=True,
+)
+
+
+def with_live_view(graph: tuple[NodeSpec, ...]) -> tuple[NodeSpec, ...]:
+    """``graph`` with the live view, started before the node that paces the run (the last)."""
+    return (*graph[:-1], LIVE_VIEW, graph[-1])
+
+
+#: Every node the manifest knows (the run's graph, the player and the live view).
+ALL_NODES: tuple[NodeSpec, ...] = (*GRAPH, PLAYER, LIVE_VIEW)

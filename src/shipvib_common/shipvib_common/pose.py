@@ -1,8 +1,9 @@
-"""geometry_msgs stamped messages <-> numpy, and integer-nanosecond stamps.
+"""geometry_msgs stamped messages <-> numpy, the legs' sensor_msgs/JointState, and integer-nanosecond stamps.
 
 PoseStamped <-> (position, ZYX roll-pitch-yaw); TwistStamped and AccelStamped <-> (linear, angular)
-vectors. Every field is written as a Python float (a float64 passes unchanged), so a receiver
-decodes exactly the numbers the sender computed (angles apart: they travel as a quaternion).
+vectors; the plant's leg-state table -> JointState (/platform/joint_states). Every field is written
+as a Python float (a float64 passes unchanged), so a receiver decodes exactly the numbers the sender
+computed (angles apart: they travel as a quaternion).
 """
 
 from __future__ import annotations
@@ -13,7 +14,9 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import AccelStamped, PoseStamped, TwistStamped
 from numpy.typing import ArrayLike
+from sensor_msgs.msg import JointState
 
+from shipvib_common import contract
 from shipvib_common.constants import NS_PER_S
 from shipvib_common.rotation import euler_from_quaternion, quaternion_from_euler
 
@@ -87,3 +90,23 @@ def twist_of(msg: TwistStamped) -> tuple[np.ndarray, np.ndarray]:
 def accel_of(msg: AccelStamped) -> tuple[np.ndarray, np.ndarray]:
     """Linear [m/s^2] and angular [rad/s^2] acceleration of an AccelStamped."""
     return _xyz(msg.accel.linear), _xyz(msg.accel.angular)
+
+
+#: Rows of the leg-state table (``contract.LEG_STATE_FIELDS``) that are a JointState's position, velocity, effort.
+_JOINT_ROWS = tuple(contract.LEG_STATE_FIELDS.index(f) for f in ("length_m", "velocity_m_s", "force_n"))
+
+
+def leg_joint_state(t_ns: int, leg_state: ArrayLike) -> JointState:
+    """/platform/joint_states at time ``t_ns`` [ns] of a leg-state table (rows ``contract.LEG_STATE_FIELDS``).
+
+    Joints ``contract.JOINT_NAMES`` (legs 1..6), no frame: position = leg length [m], velocity [m/s],
+    effort = the force the leg's drive delivers [N], each the table's value as a Python float.
+    """
+    table = np.asarray(leg_state, dtype=float)
+    if table.shape != (len(contract.LEG_STATE_FIELDS), contract.N_LEGS):
+        raise ValueError(f"leg_state must have shape ({len(contract.LEG_STATE_FIELDS)}, {contract.N_LEGS}), "
+                         f"got {table.shape}")
+    msg = _stamped(JointState(), t_ns, "")
+    msg.name = list(contract.JOINT_NAMES)
+    msg.position, msg.velocity, msg.effort = ([float(v) for v in table[row]] for row in _JOINT_ROWS)
+    return msg

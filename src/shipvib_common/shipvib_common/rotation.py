@@ -139,3 +139,44 @@ def wire_rpy(rpy_rad: ArrayLike) -> np.ndarray:
     """
     q = np.array([float(v) for v in quaternion_from_euler(*rpy_rad)])
     return euler_from_quaternion(q)
+
+
+def wrapped_angle(angle_rad: ArrayLike) -> np.ndarray | float:
+    """Angles [rad] mapped into (-pi, pi] (differences of angles: tracking errors); exact inside the interval.
+
+    a - 2 pi round(a / 2 pi): round gives 0 for every a in (-pi, pi] (half to even at +-pi), so such an angle
+    comes back unchanged, bit for bit; -pi becomes pi.
+    """
+    a = np.asarray(angle_rad, dtype=float)
+    r = a - 2.0 * math.pi * np.round(a / (2.0 * math.pi))
+    r = np.where(r <= -math.pi, r + 2.0 * math.pi, r)
+    return float(r) if r.ndim == 0 else r
+
+
+def rotation_vector(rot: ArrayLike) -> np.ndarray:
+    """Rotation vector [rad] of one rotation matrix: unit axis times angle in [0, pi] (to rounding), SO(3)'s log map.
+
+    Through the quaternion [x, y, z, w] by Shepperd's method (S. W. Shepperd, "Quaternion from rotation
+    matrix", J. Guidance and Control 1(3), 1978): of 4w^2 = 1 + tr R, 4x^2 = 1 + 2 R_xx - tr R, ... the
+    largest is the pivot p, and 4 q_p q follows from sums and differences of entries, with no cancellation
+    at any angle; then angle = 2 atan2(|v|, |w|), a ratio, so the quaternion needs no normalising. Accurate
+    near 0 (atan2) and near pi (where the antisymmetric part of R alone loses the axis); at exactly pi the
+    axis and its opposite are the same rotation. Its norm is the :func:`rotation_angle` of I and ``rot``.
+    Plain floats: a 3x3 matrix per call (per-sample hot path).
+    """
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = np.asarray(rot, dtype=float).tolist()
+    trace = m00 + m11 + m22
+    pivot = max(trace, m00, m11, m22)  # 4 q_p^2 = 1 + 2 pivot - trace, q_p = w for the trace
+    if pivot == trace:
+        x, y, z, w = m21 - m12, m02 - m20, m10 - m01, 1.0 + trace
+    elif pivot == m00:
+        x, y, z, w = 1.0 + 2.0 * m00 - trace, m01 + m10, m02 + m20, m21 - m12
+    elif pivot == m11:
+        x, y, z, w = m01 + m10, 1.0 + 2.0 * m11 - trace, m12 + m21, m02 - m20
+    else:
+        x, y, z, w = m02 + m20, m12 + m21, 1.0 + 2.0 * m22 - trace, m10 - m01
+    norm = math.hypot(x, y, z)
+    if norm == 0.0:
+        return np.zeros(3)
+    scale = math.copysign(2.0 * math.atan2(norm, abs(w)) / norm, w)  # q and -q: the same rotation, take w >= 0
+    return np.array([scale * x, scale * y, scale * z])

@@ -65,6 +65,7 @@ def test_a_point_on_board_is_three_numbers_for_the_ship_and_the_conditioner():
 def test_overrides_go_to_the_section_of_every_node_that_declares_them():
     sections = launcher.override_sections({"sample_rate_hz": 50.0, "hs_m": 3.0, "bag_path": "b"})
     assert sections == {"recorder": {"bag_path": "b"},
+                        "scene": {"sample_rate_hz": 50.0},
                         "hexapod_plant": {"sample_rate_hz": 50.0},
                         "signal_conditioner": {"sample_rate_hz": 50.0},
                         "wave_generator": {"hs_m": 3.0, "sample_rate_hz": 50.0}}
@@ -157,3 +158,101 @@ def test_a_replay_ends_at_the_bag_s_last_stamp_and_refuses_a_longer_duration(wor
     assert {c.duration_s for configs in shorter.configs.values() for c in configs if hasattr(c, "duration_s")} == {1.5}
     with pytest.raises(ConfigError, match=r"^--duration 3: a replay is at most the bag's 2 s$"):
         plan(workspace, "--replay", str(bag), "--duration", "3", "--log-dir", str(tmp_path / "log"))
+
+
+def _free_port():
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_view_adds_the_live_view_before_the_node_that_paces_the_run_and_prints_its_address(workspace, capsys):
+    from shipvib_common.manifest import LIVE_VIEW, with_live_view
+
+    port = _free_port()
+    p = plan(workspace, "--view", "--view-port", str(port), "--duration", "2")
+    assert p.graph == with_live_view(GRAPH) and LIVE_VIEW in p.graph
+    assert [name for name, _ in p.commands][-2:] == ["shipvib_control/live_view", "shipvib_waves/wave_generator"]
+    overrides = yaml.safe_load((p.run_dir / "overrides.yaml").read_text())
+    assert overrides["live_view"]["ros__parameters"]["port"] == port
+    assert overrides["recorder"]["ros__parameters"]["nodes"][-2:] == ["live_view", "wave_generator"]
+    launcher.print_plan(p)
+    assert f"live view: ws://127.0.0.1:{port} (open it in Foxglove: Open connection -> Foxglove WebSocket)\n" \
+        in capsys.readouterr().out
+    off = plan(workspace, "--view", "0")
+    assert off.graph == GRAPH and off.view_url == ""
+
+
+def test_view_port_needs_view_and_a_free_port_and_a_replay_takes_the_view_too(workspace, tmp_path):
+    import socket
+
+    from pose_bag import write_pose_bag
+
+    from shipvib_common.manifest import PLAYER, REPLAY_GRAPH, with_live_view
+
+    with pytest.raises(ConfigError, match=r"^--view-port: only with --view"):
+        plan(workspace, "--view-port", "9000")
+    with pytest.raises(ConfigError, match=r"^--view-port '80': port must be an integer in \[1024, 65535\]"):
+        plan(workspace, "--view", "--view-port", "80")
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        with pytest.raises(ConfigError, match=rf"^--view: the live view cannot listen on 127.0.0.1:{port} "):
+            plan(workspace, "--view", "--view-port", str(port))
+    assert not (workspace.parent / "log").exists()  # refused before the run had a directory
+    bag = write_pose_bag(tmp_path / "bag", 11)
+    replay = plan(workspace, "--replay", str(bag), "--view", "--view-port", str(_free_port()),
+                  "--log-dir", str(tmp_path / "log"))
+    assert replay.graph == with_live_view(REPLAY_GRAPH) and replay.graph[-1] is PLAYER
+
+
+def test_print_commands_does_not_look_at_the_live_view_s_port(workspace, capsys):
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        argv = ["--workspace", str(workspace), "--view", "--view-port", str(port)]
+        assert launcher.main([*argv, "--print-commands"]) == launcher.EXIT_OK
+        assert f"live view: ws://127.0.0.1:{port} " in capsys.readouterr().out
+        with pytest.raises(ConfigError, match=rf"^--view: the live view cannot listen on 127.0.0.1:{port} "):
+            plan(workspace, *argv[2:])  # a run is refused
+
+
+def test_the_live_view_s_exit_is_reported_and_the_run_goes_on_to_its_own_status(tmp_path, capsys):
+    import os
+    import sys
+
+    from shipvib_common.manifest import LIVE_VIEW, with_live_view
+
+    graph = with_live_view(GRAPH)
+    pid_file = tmp_path / "view.pid"
+    view = [sys.executable, "-c", f"import os; open({str(pid_file)!r} + '.new', 'w').write(str(os.getpid())); "
+            f"os.replace({str(pid_file)!r} + '.new', {str(pid_file)!r}); raise SystemExit(2)"]
+    # the recorder closes the bag (status 0) once the view has exited: the supervisor sees both exits
+    recorder = [sys.executable, "-c", f"""import os, time
+while not os.path.exists({str(pid_file)!r}):
+    time.sleep(0.01)
+stat = f"/proc/{{open({str(pid_file)!r}).read()}}/stat"
+def running():
+    try:
+        with open(stat) as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:  # reaped already
+        return False
+while running():
+    time.sleep(0.01)
+"""]
+    sleeper = [sys.executable, "-c", "import time; time.sleep(60)"]
+    commands = [(f"{n.package}/{n.executable}", view if n is LIVE_VIEW else recorder if n.ends_run else sleeper)
+                for n in graph]
+    run = launcher.RunPlan("run", tmp_path / "bag", tmp_path, [], {}, commands, dict(os.environ), graph)
+    assert launcher.supervise(run, graph, grace_s=10) == launcher.EXIT_OK
+    err = capsys.readouterr().err
+    assert "shipvib-run: shipvib_control/live_view exited (status 2); it is optional: the run goes on without it" \
+        in err
+    assert "before the run was complete" not in err

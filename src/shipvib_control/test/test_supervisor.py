@@ -74,3 +74,22 @@ def test_a_stop_signal_ends_the_wait_and_a_second_one_changes_nothing():
         (child,) = sup.children
     assert child.popen.returncode == -signal.SIGTERM  # leaving the block stopped it
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handlers given back
+
+
+def test_an_optional_child_s_exit_is_logged_once_and_the_wait_goes_on_to_the_next_exit(tmp_path):
+    log = []
+    go = tmp_path / "go"
+
+    def logged(text: str) -> None:  # the supervisor has seen the viewer's exit: now the main child may end
+        log.append(text)
+        go.touch()
+
+    main = [PY, "-c", f"import os, time\nwhile not os.path.exists({str(go)!r}): time.sleep(0.01)\nraise SystemExit(0)"]
+    with Supervisor([("main", main), ("viewer", [PY, "-c", "raise SystemExit(3)"]), ("sleeper", SLEEP)],
+                    grace_s=10, log=logged, optional=frozenset({"viewer"})) as sup:
+        sup.start()
+        child, status = sup.wait_first_exit()
+        assert (child.name, status) == ("main", 0)  # the run's status: the viewer's 3 changes nothing
+        assert [c.name for c in sup.optional_gone] == ["viewer"]
+        assert group_alive(sup.children[2].pgid)  # the rest still runs until stopped
+    assert log == ["viewer exited (status 3); it is optional: the run goes on without it"]

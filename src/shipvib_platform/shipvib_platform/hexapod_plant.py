@@ -1,4 +1,4 @@
-"""Node ``hexapod_plant``: /platform/leg_setpoints -> /platform/pose + /platform/leg_state.
+"""Node ``hexapod_plant``: /platform/leg_setpoints -> /platform/pose, leg_state, joint_states, tracking_error.
 
 The simulated eMotion-1500 (top and legs, drives, end stops; ``plant``) under its leg
 controller (the seed's PID or the model feed-forward), integrated internally at
@@ -6,7 +6,9 @@ controller (the seed's PID or the model feed-forward), integrated internally at
 :class:`ControllerSettings`, :class:`PidGains`, :class:`ActuatorLimits`, :class:`DriveModel` and
 :class:`EnvelopeConfig`.
 The k-th set-point takes its time, and the feed-forward its reference pose, from the k-th
-/platform/reference.
+/platform/reference. Each sample's state goes out as the measured pose, the leg-state table, the
+legs as a JointState (same stamp as the pose) and the tracking error (``tracking_error``: the pose
+minus that sample's reference, stamped by its pose).
 
 In realtime mode the plant watches its set-points on the wall clock: when none came for
 ``setpoint_timeout_s`` before the run's last sample, it parks (``parking``: back to the neutral
@@ -22,6 +24,7 @@ import time
 from geometry_msgs.msg import PoseStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from shipvib_common import contract
@@ -30,7 +33,7 @@ from shipvib_common.multiarray import labelled_table, vector_of
 from shipvib_common.node_main import run_node
 from shipvib_common.pairing import KthPairer
 from shipvib_common.parameters import declare_config
-from shipvib_common.pose import ns_from_stamp, pose_of, pose_stamped
+from shipvib_common.pose import leg_joint_state, ns_from_stamp, pose_of, pose_stamped
 from shipvib_common.qos import DATA_QOS
 from shipvib_common.run_timing import last_sample_s
 from shipvib_platform.actuator import ActuatorLimits, DriveModel
@@ -39,10 +42,11 @@ from shipvib_platform.envelope import Envelope, EnvelopeConfig
 from shipvib_platform.parking import Parking
 from shipvib_platform.pid import PidGains
 from shipvib_platform.sampling import PlantSettings, build_plant
+from shipvib_platform.tracking_error import tracking_error
 
 
 class HexapodPlantNode(Node):
-    """Wiring: leg set-points in, measured platform pose and leg state out, one per sample."""
+    """Wiring: leg set-points in; measured pose, leg state, joint states and tracking error out, one per sample."""
 
     def __init__(self, **node_kwargs) -> None:
         super().__init__(node_name(__name__), **node_kwargs)
@@ -63,6 +67,8 @@ class HexapodPlantNode(Node):
         self.last_arrival_s: float | None = None  # wall (monotonic) time of the last set-point
         self.pose_pub = self.create_publisher(PoseStamped, contract.PLATFORM_POSE, DATA_QOS)
         self.leg_pub = self.create_publisher(Float64MultiArray, contract.LEG_STATE, DATA_QOS)
+        self.joint_pub = self.create_publisher(JointState, contract.JOINT_STATES, DATA_QOS)
+        self.error_pub = self.create_publisher(Float64MultiArray, contract.TRACKING_ERROR, DATA_QOS)
         self.pairer = KthPairer(self.on_sample)
         self.create_subscription(PoseStamped, contract.PLATFORM_REFERENCE, self.pairer.stamped, DATA_QOS)
         self.create_subscription(Float64MultiArray, contract.LEG_SETPOINTS, self.pairer.data, DATA_QOS)
@@ -99,10 +105,19 @@ class HexapodPlantNode(Node):
             self.publish_state(self.parking.step())
 
     def publish_state(self, t_ns: int) -> None:
-        """Publish the measured pose and leg state of the sample at ``t_ns``."""
+        """Publish the sample at ``t_ns``: pose, leg state, joint states, tracking error, in this order.
+
+        The tracking error's reference is the sample's own (the plant's last: the k-th /platform/reference,
+        or the park's pose), and its k-th message belongs to the k-th pose.
+        """
         plant = self.core.plant
-        self.pose_pub.publish(pose_stamped(t_ns, contract.PLATFORM_BASE_FRAME, plant.position_m, plant.rpy_rad))
-        self.leg_pub.publish(labelled_table(plant.leg_state, contract.LEG_STATE_FIELDS, "leg"))
+        position, rpy, legs = plant.position_m, plant.rpy_rad, plant.leg_state
+        reference = self.core.last_references[0]
+        self.pose_pub.publish(pose_stamped(t_ns, contract.PLATFORM_BASE_FRAME, position, rpy))
+        self.leg_pub.publish(labelled_table(legs, contract.LEG_STATE_FIELDS, "leg"))
+        self.joint_pub.publish(leg_joint_state(t_ns, legs))
+        self.error_pub.publish(labelled_table(tracking_error(position, rpy, reference[:3], reference[3:]),
+                                              contract.TRACKING_ERROR_FIELDS, "component"))
 
 
 def main(args: list[str] | None = None) -> int:

@@ -2,8 +2,9 @@
 
 Parameters: the fields of :class:`ShipConfig` (hull, mass, damping, mooring, grid, point on board).
 Per sample, after the CG's pose: the point on board's pose, twist and accel (``point_m``,
-``SampledShip.point_motion``), same stamp. Publishes the hull sample points once, latched, on
-/ship/hull_points so the wave generator samples the sea where this hull integrates it.
+``SampledShip.point_motion``), same stamp. Publishes once, latched: the hull sample points on
+/ship/hull_points, so the wave generator samples the sea where this hull integrates it, and the hull's box
+(length, beam, height keel to deck, KG) on /ship/hull_box, for the 3D scene.
 """
 
 from __future__ import annotations
@@ -38,12 +39,17 @@ class ShipMotionNode(Node):
         self.point_pose_pub = self.create_publisher(PoseStamped, contract.SHIP_POINT_POSE, DATA_QOS)
         self.point_twist_pub = self.create_publisher(TwistStamped, contract.SHIP_POINT_TWIST, DATA_QOS)
         self.point_accel_pub = self.create_publisher(AccelStamped, contract.SHIP_POINT_ACCEL, DATA_QOS)
-        points_pub = self.create_publisher(Float64MultiArray, contract.HULL_POINTS, LATCHED_QOS)
         x_m, y_m, _ = self.core.motion.sample_points()
-        points_pub.publish(labelled_table(np.vstack([x_m, y_m]), contract.HULL_POINT_FIELDS, "point"))
+        self.latch(contract.HULL_POINTS, labelled_table(np.vstack([x_m, y_m]), contract.HULL_POINT_FIELDS, "point"))
+        box = [[getattr(config, field)] for field in contract.HULL_BOX_FIELDS]  # its fields are ShipConfig's
+        self.latch(contract.HULL_BOX, labelled_table(np.array(box), contract.HULL_BOX_FIELDS, "hull"))
         self.pairer = KthPairer(self.on_sample)
         self.create_subscription(Clock, contract.CLOCK, self.pairer.stamped, DATA_QOS)
         self.create_subscription(Float64MultiArray, contract.WAVE_ELEVATION, self.pairer.data, DATA_QOS)
+
+    def latch(self, topic: str, msg: Float64MultiArray) -> None:
+        """Publish ``msg`` once on ``topic``, latched (late subscribers still get it)."""
+        self.create_publisher(Float64MultiArray, topic, LATCHED_QOS).publish(msg)
 
     def on_sample(self, clock: Clock, elevation: Float64MultiArray) -> None:
         """Integrate the ship to this sample's time; publish its pose, then the point's pose, twist and accel."""

@@ -27,8 +27,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from shipvib_common.contract import AXES, CONDITIONING_FIELDS, LEG_STATE_FIELDS, N_LEGS
+from shipvib_common.rotation import wrapped_angle
 from shipvib_control.bag.bins import TimeBins
-from shipvib_control.bag.moments import wrapped
 from shipvib_control.bag.record import RunRecord
 from shipvib_control.bag.report import (
     ENGAGED,
@@ -99,7 +99,7 @@ class FigureTraces:
         reference = np.hstack([chunk.reference_position_m, chunk.reference_rpy_rad])
         achieved = np.hstack([chunk.platform_position_m, chunk.platform_rpy_rad])
         error = achieved - reference
-        error[:, 3:] = wrapped(error[:, 3:])
+        error[:, 3:] = wrapped_angle(error[:, 3:])
         self.conditioned = len(chunk.conditioning) > 0
         conditioned = (NEUTRAL_POSE + chunk.conditioning[:, _UNLIMITED] if self.conditioned
                        else np.full((n, len(AXES)), np.nan))

@@ -17,11 +17,6 @@ from __future__ import annotations
 import numpy as np
 
 
-def wrapped(angle_rad: np.ndarray) -> np.ndarray:
-    """Angles mapped into [-pi, pi) (differences of angles, e.g. tracking errors)."""
-    return (np.asarray(angle_rad) + np.pi) % (2 * np.pi) - np.pi
-
-
 class CoMoments:
     """Count, means and co-moments of ``series`` paired series in each of ``groups`` groups.
 

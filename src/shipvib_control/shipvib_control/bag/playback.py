@@ -55,7 +55,8 @@ class Playback:
     Parameters
     ----------
     bag : path of a rosbag2 directory
-    topics, exclude : topic names to play (empty: every topic) and to leave out
+    topics, exclude : topic names to play (empty: every topic a node published, i.e. not the recorder's own
+        ``contract.SYNTHESISED_TOPICS``) and to leave out
     remaps : ``OLD:=NEW`` topic renames
     start_offset_s, duration_s : the played span [s] from the bag's first message (duration 0: to the end)
     clock : play /clock (synthesised at the pace messages' stamps if the bag has none)
@@ -82,7 +83,8 @@ class Playback:
         unknown = [t for t in (*topics, *exclude) if t not in in_bag]
         if unknown:
             raise ConfigError(f"topic {unknown[0]} is not in the bag; it has {', '.join(sorted(in_bag))}")
-        wanted = set(topics or in_bag) - set(exclude)
+        # by default, what the nodes published: not what the recorder wrote itself (TF, the parameters)
+        wanted = set(topics or in_bag - set(contract.SYNTHESISED_TOPICS)) - set(exclude)
         if clock and contract.CLOCK in in_bag:
             wanted.add(contract.CLOCK)
         self.synthesise_clock = clock and contract.CLOCK not in in_bag

@@ -14,6 +14,9 @@ metadata (:class:`~shipvib_control.bag.playback.Playback` decides what and in wh
   /platform/pose of its stamp and by the recorder's progress, and ends the run the same way, with
   /shipvib/run_complete.
 - ``--clock``: publish /clock from the bag, or at the poses' stamps when the bag has none.
+- /ship/hull_box, the ship's hull for the 3D scene: forwarded once at the start, latched, whatever the played
+  topics (not with ``--exclude /ship/hull_box``), when the bag has it; a bag recorded before it existed, or an
+  imported motion record, has none, and then nothing is published on it (the publisher is there all the same).
 
 The options are the node's parameters (:class:`PlayerConfig`); the launcher's replay graph sets
 them in a parameter file. Bad input (not a bag, a topic not in it, a malformed remap, a negative
@@ -28,6 +31,7 @@ import importlib
 import sys
 import time
 from collections.abc import Iterator
+from pathlib import Path
 
 from geometry_msgs.msg import PoseStamped
 from rclpy.clock import Clock as WallClock
@@ -36,7 +40,8 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.task import Future
 from rclpy.utilities import remove_ros_args
-from std_msgs.msg import Bool, UInt64
+from rosbags.rosbag2 import Reader, ReaderError
+from std_msgs.msg import Bool, Float64MultiArray, UInt64
 
 from shipvib_common import contract
 from shipvib_common.cli import InputError, OneLineParser
@@ -64,7 +69,8 @@ class PlayerConfig(Config):
     """Parameters of the player (the options of ``shipvib-play``)."""
 
     source_bag: str = param("", "the bag to play (a rosbag2 directory)")
-    topics: tuple = param((), "topics to play (empty: every topic of the bag)")
+    topics: tuple = param((), "topics to play (empty: every topic of the bag a node published; not /tf, /tf_static "
+                          "and /shipvib/run_parameters, which the recorder wrote)")
     exclude: tuple = param((), "topics not to play")
     remap: tuple = param((), "topic renames OLD:=NEW")
     rate: float = param(1.0, "wall-paced play: times the recorded speed [-]", low=0.01, high=1000.0)
@@ -113,17 +119,33 @@ def qos_of(profiles: list) -> QoSProfile:
     )
 
 
+def first_message(bag: str, topic: str) -> bytes | None:
+    """The CDR bytes of the first message of ``topic`` in ``bag``; None if it has none (or is not a bag)."""
+    try:
+        with Reader(Path(bag)) as reader:
+            connections = [c for c in reader.connections if c.topic == topic]
+            return next((bytes(raw) for _, _, raw in reader.messages(connections)), None) if connections else None
+    except (ReaderError, OSError, KeyError, ValueError):
+        return None  # not a bag: Playback says so
+
+
 class Player(Node):
     """Wiring: the bag's messages out, paced by the wall clock or, in lockstep, by what comes back."""
 
     def __init__(self, **node_kwargs) -> None:
         super().__init__(node_name(__name__), **node_kwargs)
         self.config = cfg = declare_config(self, PlayerConfig)
-        self.playback = Playback(cfg.source_bag, cfg.topics, cfg.exclude, cfg.remap, cfg.start_offset_s,
+        hull_box = None if contract.HULL_BOX in cfg.exclude else first_message(cfg.source_bag, contract.HULL_BOX)
+        exclude = cfg.exclude if hull_box is None else (*cfg.exclude, contract.HULL_BOX)  # once, not in the stream
+        self.playback = Playback(cfg.source_bag, cfg.topics, exclude, cfg.remap, cfg.start_offset_s,
                                  cfg.duration_s, cfg.clock)
         self.done = Future()
         self.pubs = {topic: self.create_publisher(message_class(kind), topic, qos_of(qos))
                      for topic, (kind, qos) in self.playback.topics().items()}
+        hull_box_pub = self.create_publisher(Float64MultiArray, self.playback.out_topic(contract.HULL_BOX),
+                                             LATCHED_QOS)
+        if hull_box is not None:
+            hull_box_pub.publish(hull_box)
         self.n_samples = self.playback.count(self.playback.pace_topic)
         self.pacer = Pacer(self.n_samples, cfg.lockstep_window, cfg.wait_for_recorder)
         self.sample_of_stamp: dict[int, int] = {}

@@ -62,8 +62,10 @@ def messages(bag: Path) -> dict[str, list]:
 
 
 #: Per-sample topics a run's bag may lack: a replay has neither the point's topics nor a sea; a bag recorded
-#: before /platform/conditioning existed lacks it.
-OPTIONAL_TOPICS = (*contract.SHIP_POINT_TOPICS, contract.WAVE_ELEVATION, contract.PLATFORM_CONDITIONING)
+#: before /platform/conditioning, /platform/joint_states or /platform/tracking_error existed lacks them (the
+#: report reads neither of the last two: they repeat /platform/leg_state and the poses for viewers).
+OPTIONAL_TOPICS = (*contract.SHIP_POINT_TOPICS, contract.WAVE_ELEVATION, contract.PLATFORM_CONDITIONING,
+                   contract.JOINT_STATES, contract.TRACKING_ERROR)
 
 
 def missing_topics(topics: Collection[str]) -> list[str]:

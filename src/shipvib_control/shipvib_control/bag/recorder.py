@@ -1,17 +1,22 @@
 """Node ``recorder``: every shipvib topic, unchanged, into a rosbag2 MCAP bag.
 
 Subscribes raw (serialized) to the topics the run's nodes publish (``record_topics``, which the
-launcher derives from the graph manifest; default: every topic of the contract),
+launcher derives from the graph manifest; default: every topic of the contract a node publishes),
 writes them through :class:`BagSink`, and stores the run's parameters in the bag: every
 parameter of every node as resolved from the run's parameter files (a complete parameter file,
 in metadata ``custom_data["shipvib.parameters"]`` and on the latched topic
-/shipvib/run_parameters), the files' names and the sea in one line (``shipvib.sea``). Once every
-subscription has matched a publisher it latches /shipvib/recorder_ready, which the wave
-generator waits for in lockstep. It publishes on /shipvib/recorded how many samples it holds
-on every per-sample topic, so that in lockstep the wave generator never gets further ahead
-of the bag than its window. When /shipvib/run_complete says N samples were published and
-every per-sample topic holds N messages, it closes the bag and exits; a run that closes
-with samples missing exits with status 1.
+/shipvib/run_parameters), the files' names and the sea in one line (``shipvib.sea``). The sink
+also writes TF from the poses (``bag.tf``: /tf_static at t = 0, one /tf message per pose;
+world -> ship_point only when ship_motion's ``point_m`` is set), and the bag names the recorder
+(``shipvib.recorder``). Once every subscription has matched a publisher it latches
+/shipvib/recorder_ready, which the wave generator waits for in lockstep. It publishes on
+/shipvib/recorded how many samples it holds on every per-sample topic, so that in lockstep the
+wave generator never gets further ahead of the bag than its window. When /shipvib/run_complete
+says N samples were published and every per-sample topic holds N messages, it closes the bag and
+exits; a run that closes with samples missing exits with status 1. When the run has the scene, it also
+waits, up to :data:`SCENE_GRACE_S`, for the /scene/markers of every due sample (``SceneConfig.due`` of
+each recorded /platform/pose stamp), so that a lockstep bag holds the last scene too; a scene still
+missing then is a warning, not a loss (the scene is a view, not a sample).
 """
 
 from __future__ import annotations
@@ -25,7 +30,9 @@ from rclpy.serialization import deserialize_message, serialize_message
 from rclpy.task import Future
 from rosbags.rosbag2 import WriterError
 from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64MultiArray, String, UInt64
+from visualization_msgs.msg import MarkerArray
 
 from shipvib_common import contract
 from shipvib_common.errors import ConfigError
@@ -33,9 +40,13 @@ from shipvib_common.manifest import node_name
 from shipvib_common.node_main import run_node
 from shipvib_common.parameters import declare_config
 from shipvib_common.qos import DATA_QOS, LATCHED_QOS
+from shipvib_control.bag.cdr import stamp_ns_of_cdr
 from shipvib_control.bag.recorder_config import RecorderConfig
+from shipvib_control.bag.run_info import stored_sections
 from shipvib_control.bag.sink import BagSink, bag_qos
+from shipvib_control.bag.tf import PoseTransforms
 from shipvib_control.graph.configuration import run_record
+from shipvib_control.scene.config import SceneConfig
 
 MESSAGE_CLASSES = {
     "rosgraph_msgs/msg/Clock": Clock,
@@ -45,8 +56,16 @@ MESSAGE_CLASSES = {
     "geometry_msgs/msg/AccelStamped": AccelStamped,
     "std_msgs/msg/UInt64": UInt64,
     "std_msgs/msg/String": String,
+    "sensor_msgs/msg/JointState": JointState,
+    "visualization_msgs/msg/MarkerArray": MarkerArray,
 }
-LATCHED_TOPICS = frozenset({contract.HULL_POINTS, contract.RUN_COMPLETE, contract.RUN_PARAMETERS})
+LATCHED_TOPICS = contract.LATCHED_TOPICS
+#: After the run's samples are all in: wall time to wait for the scenes still on their way [s]. The last scene
+#: is built from the run's last /platform/pose, which the recorder has by then: in lockstep it comes within
+#: milliseconds; 2 s covers a loaded machine and keeps the end of a run prompt when the scene lost some.
+SCENE_GRACE_S = 2.0
+#: What the recorder subscribes to by default: every topic of the contract that a node publishes.
+DEFAULT_TOPICS = tuple(t for t in contract.TOPIC_TYPES if t not in contract.SYNTHESISED_TOPICS)
 
 
 def recorded_qos(topics: tuple[str, ...]) -> dict:
@@ -68,11 +87,17 @@ class Recorder(Node):
             parameters, sea = run_record(files, cfg.nodes, cfg.sea)
         except ConfigError as err:
             raise ConfigError(f"params_files: {err}") from None
-        subscribed = cfg.record_topics or tuple(t for t in contract.TOPIC_TYPES if t != contract.RUN_PARAMETERS)
+        subscribed = cfg.record_topics or DEFAULT_TOPICS
         self.per_sample = tuple(t for t in contract.PER_SAMPLE_TOPICS if t in subscribed)
+        sections = stored_sections(parameters)
+        self._scene = (SceneConfig.from_values(sections["scene"])
+                       if contract.SCENE_MARKERS in subscribed and "scene" in sections else None)
+        self._scenes_due = 0
+        self._samples_in_wall: float | None = None
         try:
-            self.sink = BagSink(path, recorded_qos((*subscribed, contract.RUN_PARAMETERS)),
-                                stamped_at_zero=LATCHED_TOPICS - {contract.RUN_COMPLETE})
+            self.sink = BagSink(path, recorded_qos((*subscribed, *contract.SYNTHESISED_TOPICS)),
+                                stamped_at_zero=LATCHED_TOPICS - {contract.RUN_COMPLETE},
+                                transforms=PoseTransforms.of_run(sections), tool="recorder")
         except (WriterError, OSError) as err:
             raise ConfigError(f"bag_path: cannot create the bag {path}: {err}") from err
         self.done = Future()
@@ -103,12 +128,14 @@ class Recorder(Node):
         self.sink.set_custom_data("shipvib.params_files", ",".join(str(p) for p in files))
         self.sink.set_custom_data("shipvib.parameters", parameters)
         self.sink.set_custom_data("shipvib.sea", sea)
-        self.sink.write(contract.RUN_PARAMETERS, serialize_message(String(data=parameters)))
+        self.sink.synthesise(contract.RUN_PARAMETERS, 0, serialize_message(String(data=parameters)))
 
     def _on_message(self, topic: str, data: bytes) -> None:
         if not self.done.done():
             self.sink.write(topic, data)
             self._report_progress()
+            if topic == contract.PLATFORM_POSE and self._scene is not None and self._scene.due(stamp_ns_of_cdr(data)):
+                self._scenes_due += 1
         if topic == contract.RUN_COMPLETE:
             self._expected = deserialize_message(data, UInt64).data
             self._complete_wall = time.monotonic()
@@ -136,7 +163,14 @@ class Recorder(Node):
         if self._expected is None or self.done.done():
             return
         if self.held() >= self._expected:
-            self._close(f"run complete: {self._expected} samples on each topic")
+            self._samples_in_wall = self._samples_in_wall or time.monotonic()
+            scenes = self.sink.counts.get(contract.SCENE_MARKERS, 0)
+            if self._scene is None or scenes >= self._scenes_due:
+                self._close(f"run complete: {self._expected} samples on each topic")
+            elif time.monotonic() - self._samples_in_wall > SCENE_GRACE_S:
+                self.get_logger().warning(f"{contract.SCENE_MARKERS}: {scenes} of the {self._scenes_due} due scenes "
+                                          f"came within {SCENE_GRACE_S:g} s of the last sample")
+                self._close(f"run complete: {self._expected} samples on each topic")
         elif time.monotonic() - self._complete_wall > self._timeout:
             missing = {t: self._expected - self.sink.counts[t] for t in self.per_sample
                        if self.sink.counts[t] < self._expected}
@@ -146,6 +180,8 @@ class Recorder(Node):
 
     def _close(self, why: str) -> None:
         self.sink.close()
+        for warning in self.sink.warnings:
+            self.get_logger().warning(warning)
         self.get_logger().info(f"{why}; bag closed: {self.sink.path}")
         self.done.set_result(str(self.sink.path))
 

@@ -23,9 +23,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from shipvib_common.contract import AXES, CONDITIONING_FIELDS, LEG_STATE_FIELDS
-from shipvib_common.rotation import rotation_angle, rotation_matrix
+from shipvib_common.rotation import rotation_angle, rotation_matrix, wrapped_angle
 from shipvib_control.bag.fidelity import Fidelity, FidelityAccumulator, fidelity_lines
-from shipvib_control.bag.moments import AngleUnwrap, CoMoments, wrapped
+from shipvib_control.bag.moments import AngleUnwrap, CoMoments
 from shipvib_control.bag.record import RunRecord
 from shipvib_control.bag.run_info import RunInfo
 from shipvib_platform.geometry import emotion_1500
@@ -152,7 +152,7 @@ class RunAccumulator:
     def _track(self, chunk: RunRecord, keep: np.ndarray) -> None:
         """The tracking error, the ship's motion and the legs at the samples after settling."""
         position_error = chunk.platform_position_m[keep] - chunk.reference_position_m[keep]
-        angle_error = wrapped(chunk.platform_rpy_rad[keep] - chunk.reference_rpy_rad[keep])
+        angle_error = wrapped_angle(chunk.platform_rpy_rad[keep] - chunk.reference_rpy_rad[keep])
         distance = np.linalg.norm(position_error, axis=1)
         angle = rotation_angle(rotation_matrix(*chunk.reference_rpy_rad[keep].T),
                                rotation_matrix(*chunk.platform_rpy_rad[keep].T))

@@ -4,8 +4,8 @@
                 [--spreading NAME] [--duration S] [--seed N] [--mode lockstep|realtime]
                 [--controller pid|feedforward] [--payload KG]
                 [--replay BAG | --motion CSV [--convention ned-frd|enu-flu] [--angles deg|rad]]
-                [--params FILE]... [--bag DIR] [--report] [--print-commands]
-                [--workspace DIR] [--log-dir DIR]
+                [--params FILE]... [--bag DIR] [--view [0|1]] [--view-port PORT] [--report]
+                [--print-commands] [--workspace DIR] [--log-dir DIR]
 
 Parameters come from the workspace's ``params/graph.yaml`` and ``params/case<N>.yaml``, then the
 ``--level`` reset (the level's own Hs and modal Tp replace the case's), the ``--params`` files,
@@ -17,10 +17,16 @@ and as the colcon install executable (the file ``ros2 run`` would start) otherwi
 lines are printed first (``--print-commands`` prints them and stops).
 
 The run ends when the recorder has closed the bag; a node that exits first stops the run (exit
-status 1), and so does a recorder that closed the bag with samples missing; Ctrl-C, SIGTERM or a
+status 1), and so does a recorder that closed the bag with samples missing (an optional node, the
+live view, is the exception: its exit is reported in one line and the run goes on); Ctrl-C, SIGTERM or a
 closed terminal stop every node with the bag closed (exit status 130). The bag's path is printed
 in every case (``bag: <path>``; ``bag: none (...)`` if the run stopped before the recorder had
 created it).
+
+``--view`` adds the live view to the run's graph (``manifest.with_live_view``: a run or a replay):
+a Foxglove WebSocket server on localhost (``ws://127.0.0.1:8765``; ``--view-port`` sets its
+``port``) that shows the run as it goes; its address is printed with the commands. A port taken
+refuses the run before any node starts (``--print-commands`` does not look).
 """
 
 from __future__ import annotations
@@ -31,6 +37,7 @@ import math
 import os
 import shlex
 import shutil
+import socket
 import sys
 import time
 from collections.abc import Callable
@@ -42,7 +49,7 @@ import yaml
 from shipvib_common import contract
 from shipvib_common.constants import NS_PER_S
 from shipvib_common.errors import ConfigError
-from shipvib_common.manifest import GRAPH, PLAYER, REPLAY_GRAPH, NodeSpec, recorded_topics
+from shipvib_common.manifest import GRAPH, LIVE_VIEW, PLAYER, REPLAY_GRAPH, NodeSpec, recorded_topics, with_live_view
 from shipvib_common.param_files import param_file_text
 from shipvib_common.schema import Spec, specs
 from shipvib_control.bag.metadata import custom_data
@@ -51,6 +58,7 @@ from shipvib_control.graph.configuration import check_param_files, config_of, no
 from shipvib_control.graph.domain import domain_environment
 from shipvib_control.graph.supervisor import Supervisor
 from shipvib_control.motion.record import ANGLE_UNITS, CONVENTIONS, DEFAULT_ANGLES, DEFAULT_CONVENTION
+from shipvib_control.view.config import ViewConfig
 from shipvib_waves.config import SeaConfig
 
 PROG = "shipvib-run"
@@ -95,7 +103,10 @@ OPTIONS: tuple[Option, ...] = (
 )
 #: Make variables of the launcher's own options (the others are in OPTIONS).
 LAUNCHER_MAKE_VARIABLES = {"CASE": "--case", "LEVEL": "--level", "PARAMS": "--params", "BAG": "--replay",
-                           "MOTION": "--motion", "CONVENTION": "--convention", "ANGLES": "--angles"}
+                           "MOTION": "--motion", "CONVENTION": "--convention", "ANGLES": "--angles", "VIEW": "--view"}
+#: ``--view-port``: the live view's parameter, for a run with ``--view`` only (so not in OPTIONS).
+VIEW_PORT = Option("--view-port", "port", "--view: the live view's TCP port")
+VIEW_HINT = "open it in Foxglove: Open connection -> Foxglove WebSocket"
 
 
 def declared_specs(graph: tuple[NodeSpec, ...] = GRAPH) -> dict[str, Spec]:
@@ -193,6 +204,11 @@ def parse_args(argv: list[str] | None, graph: tuple[NodeSpec, ...] = GRAPH) -> a
     parser.add_argument("--convention", choices=CONVENTIONS, default=DEFAULT_CONVENTION,
                         help="--motion: the record's frames (ned-frd: the usual marine one; enu-flu: REP 103)")
     parser.add_argument("--angles", choices=ANGLE_UNITS, default=DEFAULT_ANGLES, help="--motion: unit of the angles")
+    parser.add_argument("--view", nargs="?", const="1", default="0", choices=("0", "1"), metavar="0|1",
+                        help="1 (or no value): add the live view, a Foxglove WebSocket server on localhost that shows "
+                        "the run as it goes; 0: none (the default)")
+    parser.add_argument("--view-port", metavar="PORT", help=f"{VIEW_PORT.help} -> {VIEW_PORT.parameter} (default "
+                        f"{ViewConfig().port}), which allows {specs(ViewConfig)[VIEW_PORT.parameter].allowed}")
     parser.add_argument("--report", action="store_true", help="print the tracking report of the bag at the end")
     parser.add_argument("--print-commands", action="store_true", help="print the per-node commands and stop")
     parser.add_argument("--workspace", type=Path, help="the colcon workspace (default: ros2_ws above the cwd)")
@@ -213,6 +229,7 @@ class RunPlan:
     env: dict[str, str]
     graph: tuple[NodeSpec, ...] = GRAPH
     sea: str = ""  # what drives the run, in one line
+    view_url: str = ""  # the live view's address (--view), or ""
 
 
 def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
@@ -220,7 +237,7 @@ def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
     """Check the options and the parameters, name the run, write its parameter files: ConfigError if refused.
 
     With ``--replay BAG`` the graph is the manifest's replay graph (the player in place of the wave
-    generator and the ship), whatever ``graph`` says.
+    generator and the ship), whatever ``graph`` says; ``--view`` adds the live view to it.
     """
     workspace = find_workspace(args.workspace)
     root = workspace.parent
@@ -238,6 +255,10 @@ def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
         args.replay = import_motion(args.motion, args.convention, args.angles, (args.log_dir or root / "log"))
     if args.replay is not None:
         graph = REPLAY_GRAPH
+    if args.view == "1":
+        graph = with_live_view(graph)
+    elif args.view_port is not None:
+        raise ConfigError(f"{VIEW_PORT.flag}: only with --view (it is the live view's port)")
     known = declared_specs(graph)
     values = {}
     for o in OPTIONS:
@@ -246,10 +267,15 @@ def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
             if o.parameter not in known:
                 raise ConfigError(f"{o.flag}: not for this run (no node of it declares {o.parameter})")
             values[o.parameter] = option_value(o, text, known[o.parameter])
+    if args.view_port is not None:
+        values[VIEW_PORT.parameter] = option_value(VIEW_PORT, args.view_port, known[VIEW_PORT.parameter])
     sources = _sea_sources(args, workspace, graph) if args.replay is None else _replay_sources(args, graph)
     head = [workspace / "params" / "graph.yaml", *sources.files]
     generated = [(comment, sections) for _, comment, sections in sources.generated]
     configs = check_param_files([*head, *generated, *extra, ("the options", override_sections(values, graph))], graph)
+    view = config_of(configs, ViewConfig) if LIVE_VIEW in graph else None
+    if view is not None and not args.print_commands:  # only printing: the port may be busy now
+        check_port_free(view)
     run_id, run_dir = _new_run_dir((args.log_dir or root / "log").absolute(), sources.kind, sources.label(configs))
     bag = Path(values.pop("bag_path", root / "bags" / run_id)).absolute()
     if bag.exists():
@@ -268,7 +294,20 @@ def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
     configs = check_param_files(files, graph)
     env.setdefault("ROS_LOG_DIR", str(run_dir / "ros"))
     commands = [(f"{n.package}/{n.executable}", node_command(n, workspace, files, env)) for n in graph]
-    return RunPlan(run_id, bag, run_dir, files, configs, commands, env, graph, sources.describe(configs))
+    return RunPlan(run_id, bag, run_dir, files, configs, commands, env, graph, sources.describe(configs),
+                   view.url if view is not None else "")
+
+
+def check_port_free(view: ViewConfig) -> None:
+    """ConfigError if something listens on the live view's address already (another run's live view, say)."""
+    family = socket.AF_INET6 if ":" in view.host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as a server binds: a closed one may linger
+        try:
+            probe.bind((view.host, view.port))
+        except OSError as err:
+            raise ConfigError(f"--view: the live view cannot listen on {view.host}:{view.port} ({err.strerror}); "
+                              f"another port with {VIEW_PORT.flag}") from None
 
 
 def _new_run_dir(log_dir: Path, kind: str, label: str) -> tuple[str, Path]:
@@ -339,7 +378,7 @@ def _replay_sources(args: argparse.Namespace, graph: tuple[NodeSpec, ...]) -> So
     stored = custom_data(source)
     sections = {}
     if stored.get("shipvib.parameters"):
-        kept = {n.name for n in graph if not n.ends_run and n is not PLAYER}
+        kept = {n.name for n in graph if not n.ends_run and n not in (PLAYER, LIVE_VIEW)}  # the view: as asked now
         sections = {k: v for k, v in yaml.safe_load(stored["shipvib.parameters"]).items() if k in kept}
     sections = {k: dict(v["ros__parameters"]) for k, v in sections.items()}
     rate = playback.sample_rate_hz()
@@ -366,10 +405,10 @@ def _replay_sources(args: argparse.Namespace, graph: tuple[NodeSpec, ...]) -> So
     return Sources("replay", [], [("replay", comment, sections)], lambda _: source.name, lambda _: described)
 
 
-def _say(text: str, stream=sys.stdout) -> None:
-    """Print, even when the terminal has gone (a hang-up): nothing printed may stop the run's end."""
+def _say(text: str, stream=None) -> None:
+    """Print (to stdout unless ``stream``), even when the terminal has gone: nothing printed may stop the run's end."""
     try:
-        print(text, file=stream, flush=True)
+        print(text, file=sys.stdout if stream is None else stream, flush=True)
     except OSError:
         pass
 
@@ -379,6 +418,8 @@ def print_plan(plan: RunPlan) -> None:
     _say(f"run {plan.run_id}")
     _say(f"sea: {plan.sea}")
     _say(f"domain {plan.env['ROS_DOMAIN_ID']} ({plan.env['ROS_AUTOMATIC_DISCOVERY_RANGE']}), logs {plan.run_dir}")
+    if plan.view_url:
+        _say(f"live view: {plan.view_url} ({VIEW_HINT})")
     for _, argv in plan.commands:
         _say("  " + shlex.join(argv))
 
@@ -386,8 +427,9 @@ def print_plan(plan: RunPlan) -> None:
 def supervise(plan: RunPlan, graph: tuple[NodeSpec, ...] = GRAPH, grace_s: float = 20.0) -> int:
     """Run the nodes until the run ends (see the module docstring); the exit status."""
     ends_run = {f"{n.package}/{n.executable}" for n in graph if n.ends_run}
+    optional = frozenset(f"{n.package}/{n.executable}" for n in graph if n.optional)  # its exit: logged, run goes on
     log = lambda text: _say(f"{PROG}: {text}", sys.stderr)  # noqa: E731
-    with Supervisor(plan.commands, env=plan.env, grace_s=grace_s, log=log) as sup:
+    with Supervisor(plan.commands, env=plan.env, grace_s=grace_s, log=log, optional=optional) as sup:
         try:
             sup.start()
         except OSError as err:  # an executable that cannot be started (a broken ros2 on PATH, say)

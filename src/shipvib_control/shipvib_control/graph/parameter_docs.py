@@ -79,7 +79,7 @@ def options_section() -> str:
                      f"{_cell(known[option.parameter].allowed)} |")
     lines += ["", "Launcher options of their own: " + ", ".join(f"`{flag}` (`{var}`)" for var, flag in
                                                                 LAUNCHER_MAKE_VARIABLES.items())
-              + ", `--report`, `--print-commands`, `--workspace`, `--log-dir`."]
+              + ", `--view-port`, `--report`, `--print-commands`, `--workspace`, `--log-dir`."]
     return "\n".join(lines) + "\n"
 
 

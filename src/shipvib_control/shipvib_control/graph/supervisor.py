@@ -5,7 +5,9 @@ hang-up reaches the supervisor alone, and a signal sent to the group also reache
 started under a wrapper (``ros2 run`` execs nothing: the node is its child). Stopping sends
 every group SIGTERM, in start order, and kills a group still alive after the grace time, naming
 it. A stop signal (SIGINT, SIGTERM, SIGHUP) only sets a flag that the watch loop acts on, and a
-second one while the processes stop changes nothing. Nothing here knows about ROS.
+second one while the processes stop changes nothing. An optional process (a viewer the run does
+not need) that exits is logged, once, with its status, and the watch goes on. Nothing here knows
+about ROS.
 """
 
 from __future__ import annotations
@@ -58,14 +60,19 @@ class Child:
 
 @dataclass
 class Supervisor:
-    """Start ``commands`` (name, argv) in order, each in its own session; see the module docstring."""
+    """Start ``commands`` (name, argv) in order, each in its own session; see the module docstring.
+
+    The exit of a command named in ``optional`` is logged and does not end :meth:`wait_first_exit`.
+    """
 
     commands: Sequence[tuple[str, list[str]]]
     env: dict[str, str] | None = None
     grace_s: float = 20.0
     log: Callable[[str], None] = field(default=lambda text: print(text, file=sys.stderr, flush=True))
+    optional: frozenset[str] = frozenset()
     stop_signal: int | None = None
     children: list[Child] = field(default_factory=list)
+    optional_gone: list[Child] = field(default_factory=list)  # the optional children that have exited, in order
 
     def __enter__(self) -> Supervisor:
         """Take over the stop signals (they set :attr:`stop_signal`)."""
@@ -92,11 +99,19 @@ class Supervisor:
             self.children.append(child)
 
     def wait_first_exit(self) -> tuple[Child, int] | None:
-        """Block until a child exits (returns it and its status) or a stop signal arrives (returns None)."""
+        """Block until a child exits (returns it and its status) or a stop signal arrives (returns None).
+
+        An optional child's exit is logged, once, and the wait goes on (see :attr:`optional_gone`).
+        """
         while self.stop_signal is None:
+            for child in self.children:  # the optional ones first: one gone is named even if the run ends now
+                if child.name in self.optional and child not in self.optional_gone and child.popen.poll() is not None:
+                    self.optional_gone.append(child)
+                    self.log(f"{child.name} exited (status {child.popen.returncode}); it is optional: "
+                             "the run goes on without it")
             for child in self.children:
                 status = child.popen.poll()
-                if status is not None:
+                if status is not None and child.name not in self.optional:
                     return child, status
             time.sleep(POLL_S)
         return None
