@@ -14,7 +14,7 @@ from shipvib_control.bag.metadata import SYNTHESISED_KEY, custom_data
 
 pytestmark = pytest.mark.integration
 
-DURATION_S = 2.0
+DURATION_S = 2.0  # the shared recorded run's too (conftest.py, RECORDED_RUN_S)
 N = int(DURATION_S * 100) + 1
 #: The pose topics and the frames of their transforms (parent, child).
 FRAMES = {
@@ -33,20 +33,17 @@ def _entry(t_ns: int, header, position, rotation) -> tuple:
 
 
 @pytest.fixture(scope="module")
-def bags(tmp_path_factory):
-    """Two short runs: the point on board at the CG (default), and ship_motion's point_m set (10 m forward, 5 m up)."""
-    out = {}
-    for name, point in (("cg", None), ("point", [10.0, 0.0, 5.0])):
-        tmp = tmp_path_factory.mktemp(name)
-        files = [PARAMS / "graph.yaml", PARAMS / "case1.yaml",
-                 write_overrides(tmp / "overrides.yaml", duration_s=DURATION_S, seed=3)]
-        if point is not None:  # ship_motion's only (write_overrides would set the conditioner's point_m too)
-            files.append(tmp / "point.yaml")
-            files[-1].write_text(param_file_text({"ship_motion": {"point_m": point}}))
-        state = run_graph_in_process(files, tmp / "bag")
-        assert state["done"] and state["counts"][contract.PLATFORM_POSE] == N
-        out[name] = tmp / "bag"
-    return out
+def bags(recorded_run, tmp_path_factory):
+    """Two short runs: the point on board at the CG (the shared run, conftest.py), and ship_motion's point_m set
+    (10 m forward, 5 m up)."""
+    tmp = tmp_path_factory.mktemp("point")
+    files = [PARAMS / "graph.yaml", PARAMS / "case1.yaml",
+             write_overrides(tmp / "overrides.yaml", duration_s=DURATION_S, seed=3),
+             tmp / "point.yaml"]  # ship_motion's only (write_overrides would set the conditioner's point_m too)
+    files[-1].write_text(param_file_text({"ship_motion": {"point_m": [10.0, 0.0, 5.0]}}))
+    state = run_graph_in_process(files, tmp / "bag")
+    assert state["done"] and state["counts"][contract.PLATFORM_POSE] == N
+    return {"cg": recorded_run, "point": tmp / "bag"}
 
 
 def tf_and_poses(bag):

@@ -16,7 +16,7 @@ import re
 
 import numpy as np
 import pytest
-from harness import PARAMS, ROOT, run_graph_in_process, write_overrides
+from harness import ROOT
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from scipy.spatial.transform import Rotation
@@ -204,14 +204,10 @@ def test_the_resolver_refuses_what_foxglove_could_not_plot():
 # --- against a fresh bag --------------------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
-def fresh_bag(tmp_path_factory):
-    """A 2 s lockstep run of the whole graph, recorded: the first message of each topic, and every TF message."""
-    tmp = tmp_path_factory.mktemp("layout")
-    files = [PARAMS / "graph.yaml", PARAMS / "case1.yaml", write_overrides(tmp / "o.yaml", duration_s=2.0, seed=3)]
-    state = run_graph_in_process(files, tmp / "bag", timeout_s=120.0)
-    assert state["done"], "the run did not complete"
+def fresh_bag(recorded_run):
+    """The shared 2 s lockstep run of the whole graph (conftest.py): the first message of each topic, all TF."""
     first, frames = {}, []
-    with Reader(tmp / "bag") as reader:
+    with Reader(recorded_run) as reader:
         for connection, _, data in reader.messages():
             if connection.topic not in first or connection.topic in (contract.TF, contract.TF_STATIC):
                 message = TYPESTORE.deserialize_cdr(data, connection.msgtype)

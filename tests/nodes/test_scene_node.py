@@ -1,8 +1,8 @@
 """The scene node: markers at the due poses only, from each sample's own pose and sea, whatever is missing.
 
 The node is built without spinning and fed serialized messages by hand through its own subscription
-callbacks (raw, as rclpy hands them over); a feeder node in the same context holds the publishers the
-graph would have, so the scene knows which inputs to wait for. One test spins it with real publishers.
+callbacks (raw, as rclpy hands them over), with no publisher on the graph: what it waits for is its
+configuration (``waves``), not who is there. One test spins it with real publishers.
 """
 
 import numpy as np
@@ -68,12 +68,9 @@ def hull_points() -> Float64MultiArray:
 
 
 class Scene:
-    """A scene node with the graph's publishers around it; what it publishes, copied at once."""
+    """A scene node; what it publishes, copied at once, and what it warns."""
 
-    def __init__(self, context, publishers=tuple(TYPES), **params):
-        self.feeder = Node(f"feeder_{id(self)}", context=context)  # a name of its own: two scenes in a test
-        for topic in publishers:  # what the graph publishes: the inputs the scene waits for
-            self.feeder.create_publisher(TYPES[topic], topic, LATCHED_QOS if topic in LATCHED else DATA_QOS)
+    def __init__(self, context, **params):
         self.node = SceneNode(context=context, parameter_overrides=[Parameter(k, value=v) for k, v in params.items()])
         self.callbacks = {s.topic_name: s.callback for s in self.node.subscriptions}
         self.raw = {s.topic_name: s.raw for s in self.node.subscriptions}
@@ -88,7 +85,6 @@ class Scene:
 
     def close(self):
         self.node.destroy_node()
-        self.feeder.destroy_node()
 
 
 @pytest.fixture
@@ -206,22 +202,52 @@ def test_each_scene_shows_the_sea_of_its_own_sample_even_if_a_pose_is_missing(sc
         np.testing.assert_array_equal([p.z for p in array.markers[-1].points], eta(k))
 
 
-REPLAY = (contract.PLATFORM_POSE, contract.HULL_BOX, contract.RUN_COMPLETE)  # the player's: no sea; a hull box
-# when its bag has one
+REPLAY = (contract.PLATFORM_POSE, contract.HULL_BOX)  # the player's: no sea; a hull box when its bag has one
 
 
-@pytest.mark.parametrize(("publishers", "fed", "expected"), [
-    ((contract.PLATFORM_POSE,), (contract.PLATFORM_POSE,), PLATFORM_KEYS),
-    (REPLAY, (contract.PLATFORM_POSE,), PLATFORM_KEYS),  # a bag recorded before /ship/hull_box: no hull
-    (REPLAY, REPLAY, [*PLATFORM_KEYS, (NS_HULL, 0)]),  # no sea
-    ((*REPLAY, contract.WAVE_ELEVATION), (*REPLAY, contract.WAVE_ELEVATION),
-     [*PLATFORM_KEYS, (NS_HULL, 0)]),  # the sea, but no hull points to put it at
-], ids=["pose-only", "replay-of-an-old-bag", "replay", "no-hull-points"])
-def test_a_missing_input_still_gives_the_platform_markers(scene, publishers, fed, expected):
-    s = scene(publishers=publishers)
+@pytest.mark.parametrize(("waves", "fed", "expected"), [
+    (False, (contract.PLATFORM_POSE,), PLATFORM_KEYS),  # a replay of a bag recorded before /ship/hull_box
+    (False, REPLAY, [*PLATFORM_KEYS, (NS_HULL, 0)]),  # a replay as the launcher configures it: no sea
+    (True, (*REPLAY, contract.WAVE_ELEVATION), [*PLATFORM_KEYS, (NS_HULL, 0)]),  # the sea, but no hull points
+], ids=["replay-of-an-old-bag", "replay", "no-hull-points"])
+def test_a_missing_input_still_gives_the_platform_markers(scene, waves, fed, expected):
+    s = scene(waves=waves)
     feed_in_sample_order(s, fed)
     assert stamps(s.published) == [0, 100_000_000, 200_000_000]
     assert all(keys(a) == expected for a in s.published)
+
+
+def test_a_pose_before_the_first_elevation_waits_for_it_with_waves_on(scene):
+    """Pose 0 before the scene has discovered the wave generator (no publisher on the graph at all here)."""
+    s = scene()
+    s.feed(contract.HULL_POINTS, hull_points())
+    samples = [sample_messages(k) for k in range(N_SAMPLES)]
+    for k in range(11):
+        s.feed(contract.PLATFORM_POSE, samples[k][contract.PLATFORM_POSE])
+    assert s.published == [] and s.node.gather.pending == 2  # scenes 0 and 10 wait
+    s.feed(contract.WAVE_ELEVATION, samples[0][contract.WAVE_ELEVATION])
+    assert stamps(s.published) == [0]
+    np.testing.assert_array_equal([p.z for p in s.published[0].markers[-1].points], eta(0))  # its own sea
+
+
+def test_a_replay_given_waves_true_hands_on_its_scenes_at_the_player_s_run_complete(scene):
+    s = scene()
+    feed_in_sample_order(s, REPLAY)
+    assert s.published == []  # the sea is configured: it may still come ...
+    s.feed(contract.RUN_COMPLETE, UInt64(data=N_SAMPLES))  # ... until the run ends with none
+    assert stamps(s.published) == [0, 100_000_000, 200_000_000]
+    assert all(keys(a) == [*PLATFORM_KEYS, (NS_HULL, 0)] for a in s.published)
+
+
+def test_a_scene_started_on_a_running_graph_draws_no_sea_and_waits_for_none(scene):
+    """Its first pose is sample 12: the elevations it gets cannot be counted from sample 0."""
+    s = scene()
+    s.feed(contract.HULL_POINTS, hull_points())
+    for k in range(12, N_SAMPLES):
+        for topic, raw in sample_messages(k).items():
+            s.feed(topic, raw)
+    assert stamps(s.published) == [200_000_000]
+    assert keys(s.published[0]) == PLATFORM_KEYS and not s.node.gather.sea
 
 
 def test_without_waves_the_sea_is_neither_drawn_nor_awaited(scene):

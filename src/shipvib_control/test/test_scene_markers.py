@@ -28,6 +28,8 @@ from shipvib_control.scene.markers import (
 )
 from shipvib_platform.geometry import emotion_1500
 from shipvib_platform.kinematics import inverse_kinematics
+from shipvib_ship.config import ShipConfig
+from shipvib_ship.hull import BoxHull
 
 GEOMETRY = emotion_1500().geometry
 Z = np.array([0.0, 0.0, 1.0])
@@ -116,15 +118,19 @@ def test_the_cylinders_lengths_are_the_plant_s_leg_lengths_at_its_pose():
     np.testing.assert_allclose(lengths, plant, rtol=0, atol=1e-12)
 
 
-def test_the_hull_box_goes_from_keel_to_deck_around_the_cg():
-    length, beam, height, kg = 120.0, 18.0, 11.0, 4.5
-    hull = hull_shape(length, beam, height, kg)
+@pytest.mark.parametrize("ship", [ShipConfig(), ShipConfig(length_m=120.0, beam_m=18.0, height_m=11.0, kg_m=4.5,
+                                                           mass_kg=4.0e6)], ids=["seed", "other"])
+def test_the_hull_box_goes_from_keel_to_deck_around_the_cg(ship):
+    """At rest in still water (the CG at world z = KG - T, T the draft), the keel is T under the surface."""
+    draft = BoxHull(ship).draft_m  # T = m / (rho L B)
+    hull = hull_shape(ship.length_m, ship.beam_m, ship.height_m, ship.kg_m)
     assert (hull.ns, hull.id, hull.kind, hull.frame) == (NS_HULL, 0, "cube", contract.SHIP_FRAME)
-    np.testing.assert_array_equal(hull.scale_m, [length, beam, height])
-    np.testing.assert_array_equal(hull.position_m, [0.0, 0.0, height / 2 - kg])
-    assert hull.position_m[2] - height / 2 == -kg  # the keel, KG below the CG
-    assert hull.position_m[2] + height / 2 == height - kg  # the deck
+    np.testing.assert_array_equal(hull.scale_m, [ship.length_m, ship.beam_m, ship.height_m])
+    np.testing.assert_array_equal(hull.position_m[:2], [0.0, 0.0])
     np.testing.assert_array_equal(hull.orientation, [0, 0, 0, 1])
+    centre_z = ship.kg_m - draft + hull.position_m[2]  # world z of the box's centre: the rest pose, no rotation
+    assert centre_z - ship.height_m / 2 == pytest.approx(-draft, abs=1e-12)  # the keel
+    assert centre_z + ship.height_m / 2 == pytest.approx(ship.height_m - draft, abs=1e-12)  # the deck
     assert 0.0 < hull.rgba[3] < 1.0  # semi-transparent
 
 
@@ -194,13 +200,17 @@ def wave(k: int) -> bytes:
     return f"sea {k}".encode()  # the k-th /waves/elevation
 
 
-class Gather:
-    """A gather at 10 Hz of 100 Hz with what it hands on: (time [ns], pose stamp [ns], elevation tag or None)."""
+HISTORY = 100  # DATA_QOS.depth: a due pose waits for its elevation until 150 poses past it
 
-    def __init__(self, waves=True, published=True, rate_hz=10.0):
-        self.out = []
+
+class Gather:
+    """A gather at 10 Hz of 100 Hz with what it hands on: (time [ns], pose stamp [ns], elevation tag or None), the
+    warnings it gave and the most due samples it held at once."""
+
+    def __init__(self, waves=True, rate_hz=10.0):
+        self.out, self.warnings, self.most_pending = [], [], 0
         self.gather = SampleGather(SceneConfig(rate_hz=rate_hz), stamp_ns_of_cdr, (lambda raw: raw) if waves else None,
-                                   lambda: published, lambda t, pose, eta: self.out.append((t, pose, eta)))
+                                   HISTORY, lambda t, pose, eta: self.out.append((t, pose, eta)), self.warnings.append)
 
     def feed(self, events):
         for kind, k in events:
@@ -210,6 +220,7 @@ class Gather:
                 self.gather.elevation(wave(k))
             else:
                 self.gather.waves_end(k)
+            self.most_pending = max(self.most_pending, self.gather.pending)
         return self.out
 
 
@@ -260,9 +271,61 @@ def test_a_due_pose_waits_for_its_elevation_and_only_for_that():
     assert g.out == scenes([0, 10])
 
 
-def test_a_replay_has_no_sea_and_its_scenes_do_not_wait_for_one():
-    assert Gather(published=False).feed([("pose", k) for k in range(21)]) == scenes([0, 10, 20], sea=False)
-    assert Gather(waves=False).feed(lockstep(21)) == scenes([0, 10, 20], sea=False)  # the sea not drawn
+def test_without_waves_the_sea_is_neither_drawn_nor_awaited():
+    g = Gather(waves=False)
+    assert g.feed([("pose", k) for k in range(21)]) == scenes([0, 10, 20], sea=False)  # a replay: no elevations
+    assert g.feed(lockstep(31)[-2:]) == scenes([0, 10, 20, 30], sea=False)  # the sea not drawn when it comes
+    assert g.warnings == [] and not g.gather.sea
+
+
+def test_a_pose_before_any_elevation_waits_for_it_whoever_is_on_the_graph():
+    """Pose 0 before the scene discovered the wave generator's writer: scene 0 still gets elevation 0."""
+    g = Gather()
+    assert g.feed([("pose", k) for k in range(12)]) == []
+    assert g.feed([("wave", 0)]) == scenes([0])
+    assert g.feed([("wave", k) for k in range(1, 12)]) == scenes([0, 10])
+    assert g.warnings == [] and g.gather.sea
+
+
+def test_a_scene_that_joins_a_running_graph_draws_no_sea_and_waits_for_none():
+    """Its first pose is sample 150: the first elevation it gets (150 too, from the history) is not sample 0's."""
+    g = Gather()
+    late = [("wave", k) for k in range(150, 200)] + [("pose", k) for k in range(150, 200)]  # the histories
+    late += [e for k in range(200, 231) for e in (("wave", k), ("pose", k))]
+    assert g.feed(late) == scenes(range(150, 231, 10), sea=False)  # no other sample's sea, none stalled
+    assert len(g.warnings) == 1 and "t = 1.5 s" in g.warnings[0] and "no sea" in g.warnings[0]
+    assert not g.gather.sea and g.gather.pending == 0 and g.gather._early == {}
+
+
+def test_a_due_pose_whose_elevation_never_comes_goes_without_it_150_poses_later():
+    """The elevations stop after sample 9 with their publisher still there and no run_complete."""
+    g = Gather()
+    assert g.gather.lost_after == 150  # DATA_QOS.depth + the largest lockstep window
+    g.feed(lockstep(10) + [("pose", k) for k in range(10, 161)])
+    assert g.out == scenes([0])  # pose 160 is 150 past pose 10: elevation 10 may still be in flight
+    g.feed([("pose", 161)])
+    assert g.out == scenes([0]) + scenes([10], sea=False)
+    g.feed([("pose", k) for k in range(162, 10_000)])
+    assert g.out == scenes([0]) + scenes(range(10, 10_000 - 150, 10), sea=False)
+    assert g.most_pending == 16 and g.gather.pending == 15  # bounded: the due poses of the last 150 samples
+    assert g.warnings == []
+
+
+def test_an_elevation_first_come_after_elevation_0_was_lost_is_not_counted_as_0():
+    g = Gather()
+    g.feed([("pose", k) for k in range(152)])
+    assert g.out == scenes([0], sea=False)  # 151 poses past it: elevation 0 is lost
+    g.feed([("wave", k) for k in range(100, 160)])  # what the wave generator's history still holds
+    assert g.out == scenes(range(0, 151, 10), sea=False) and len(g.warnings) == 1
+    assert "elevation 0 was lost" in g.warnings[0]
+
+
+def test_a_run_with_waves_that_ends_with_no_elevation_at_all_hands_on_its_scenes_then():
+    """A replay given waves: true (the player has no sea): the player's run_complete ends the wait."""
+    g = Gather()
+    assert g.feed([("pose", k) for k in range(31)]) == []
+    assert g.feed([("end", 31)]) == scenes([0, 10, 20, 30], sea=False)
+    assert len(g.warnings) == 1 and "no /waves/elevation came" in g.warnings[0]
 
 
 def test_poses_past_the_run_s_last_elevation_go_without_the_sea_once_the_run_is_over():

@@ -368,7 +368,9 @@ def _replay_sources(args: argparse.Namespace, graph: tuple[NodeSpec, ...]) -> So
 
     The conditioner's and the plant's parameters are those stored in the bag (``--params`` files
     and options win over them); the sample rate is the bag's, and so is the run's end (``duration_s``:
-    the bag's span, unless ``--duration`` says less).
+    the bag's span, unless ``--duration`` says less). A bag's /waves/elevation is not played: the scene draws
+    no sea (``waves: false``, not the run's stored value; ``--params`` may still say true: its scenes then go
+    without the sea at the player's /shipvib/run_complete).
     """
     for flag in ("case", "level"):
         if getattr(args, flag) not in (None, "1"):
@@ -395,6 +397,8 @@ def _replay_sources(args: argparse.Namespace, graph: tuple[NodeSpec, ...]) -> So
             sections.setdefault(node.name, {}).setdefault("sample_rate_hz", rate)  # the stored one wins
         if "duration_s" in declared:  # the player plays it all, the conditioner parks at its end (--duration wins)
             sections.setdefault(node.name, {})["duration_s"] = span_s
+    if any(node.name == "scene" for node in graph):  # no sea to wait for
+        sections.setdefault("scene", {})["waves"] = False
     player = {"source_bag": str(source), "topics": [contract.SHIP_POSE], "clock": True, "lockstep": True,
               "wait_for_recorder": True, "linger": True}
     sections[PLAYER.name] = {**sections.get(PLAYER.name, {}), **player}

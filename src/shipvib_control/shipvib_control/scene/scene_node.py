@@ -3,9 +3,10 @@
 Parameters: :class:`~shipvib_control.scene.config.SceneConfig`. At each /platform/pose whose stamp is a whole
 multiple of 1 / rate_hz (sim time) it publishes one MarkerArray stamped with that time, built from that
 pose and that sample's /waves/elevation only (``gather``), with the latched /ship/hull_box and
-/ship/hull_points; a replay has no sea, so its scenes go without. The per-sample topics are taken raw: a
+/ship/hull_points. Whether it waits for the sea is ``waves`` (configuration, not who is on the graph now): a
+replay has no sea, and the launcher gives its scene ``waves: false``. The per-sample topics are taken raw: a
 sample that is not due costs a stamp read and a count, not a decode. /shipvib/run_complete tells the scene
-that no elevation comes after the run's last sample.
+that no elevation comes after the run's last sample (or at all, if none came).
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ class SceneNode(Node):
         self.markers = messages.MarkerMessages()
         self.pub = self.create_publisher(MarkerArray, contract.SCENE_MARKERS, DATA_QOS)
         self.gather = SampleGather(config, messages.platform_of, messages.eta_of if config.waves else None,
-                                   lambda: self.count_publishers(contract.WAVE_ELEVATION) > 0, self.on_sample)
+                                   DATA_QOS.depth, self.on_sample, self.get_logger().warning)
         self.create_subscription(PoseStamped, contract.PLATFORM_POSE, self.gather.pose, DATA_QOS, raw=True)
         if config.waves:
             self.create_subscription(Float64MultiArray, contract.WAVE_ELEVATION, self.gather.elevation, DATA_QOS,
