@@ -26,13 +26,12 @@ from shipvib_common import contract
 from shipvib_common.errors import ConfigError
 from shipvib_common.manifest import ALL_NODES, GRAPH, LIVE_VIEW, with_live_view
 from shipvib_common.param_files import param_file_text
-from shipvib_control.bag.cdr import TYPESTORE, clock_message, pose_message, stamp_ns_of_cdr
+from shipvib_control.bag.cdr import TYPESTORE, clock_message, pose_message, pose_of_cdr, stamp_ns_of_cdr
 from shipvib_control.bag.sink import BagSink, bag_qos
 from shipvib_control.bag.tf import POSE_CHILD_FRAMES, STATIC_FRAMES
 from shipvib_control.graph.launcher import override_sections
 from shipvib_control.view.config import ViewConfig
 from shipvib_control.view.forwarder import LATCHED_TOPICS, TF_TOPIC, Forwarder
-from shipvib_control.view.frames import pose_of_cdr
 from shipvib_control.view.log_time import LogTimes
 from shipvib_control.view.schemas import ros2msg_text
 

@@ -77,6 +77,32 @@ def pose_layout(data: bytes | memoryview) -> tuple[int, int]:
     return 4 + header_end, values
 
 
+def own_stamp_ns(msgtype: str, data: bytes | memoryview) -> int | None:
+    """The simulation time [ns] a message of ``msgtype`` carries itself, None if it carries none.
+
+    A stamped message (``STAMPED_TYPES``: its header's stamp, /clock's time), a MarkerArray (its first
+    marker's stamp; an empty one has none). The bag and the live view log every message at this time,
+    else at its header-less partner's or at the latest time seen.
+    """
+    if msgtype in STAMPED_TYPES:
+        return stamp_ns_of_cdr(data)
+    if msgtype == MARKER_ARRAY_TYPE:
+        return first_marker_stamp_ns(data)
+    return None
+
+
+def pose_of_cdr(data: bytes | memoryview) -> tuple[int, str, tuple[float, float, float],
+                                                    tuple[float, float, float, float]]:
+    """Stamp [ns], frame_id, position [m] and quaternion [x, y, z, w] of a little-endian CDR PoseStamped.
+
+    The layout is :func:`pose_layout`'s; the frame_id's bytes start at offset 16 (after the
+    encapsulation header, the Time and its uint32 length) and end with a NUL.
+    """
+    header_end, values = pose_layout(data)
+    x, y, z, qx, qy, qz, qw = POSE_VALUES.unpack_from(data, values)
+    return stamp_ns_of_cdr(data), bytes(data[16:header_end - 1]).decode(), (x, y, z), (qx, qy, qz, qw)
+
+
 def with_stamp(data: bytes, t_ns: int) -> bytes:
     """A little-endian CDR message whose first field is a Time, with that Time set to ``t_ns``."""
     out = bytearray(data)

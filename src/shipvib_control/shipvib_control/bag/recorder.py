@@ -40,7 +40,6 @@ from shipvib_common.manifest import node_name
 from shipvib_common.node_main import run_node
 from shipvib_common.parameters import declare_config
 from shipvib_common.qos import DATA_QOS, LATCHED_QOS
-from shipvib_control.bag.cdr import stamp_ns_of_cdr
 from shipvib_control.bag.recorder_config import RecorderConfig
 from shipvib_control.bag.run_info import stored_sections
 from shipvib_control.bag.sink import BagSink, bag_qos
@@ -132,9 +131,9 @@ class Recorder(Node):
 
     def _on_message(self, topic: str, data: bytes) -> None:
         if not self.done.done():
-            self.sink.write(topic, data)
+            stamp = self.sink.write(topic, data)
             self._report_progress()
-            if topic == contract.PLATFORM_POSE and self._scene is not None and self._scene.due(stamp_ns_of_cdr(data)):
+            if topic == contract.PLATFORM_POSE and self._scene is not None and self._scene.due(stamp):
                 self._scenes_due += 1
         if topic == contract.RUN_COMPLETE:
             self._expected = deserialize_message(data, UInt64).data

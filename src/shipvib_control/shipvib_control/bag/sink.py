@@ -24,7 +24,7 @@ from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, Qo
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from shipvib_common.contract import STAMP_SIBLING, TF, TF_STATIC, TOPIC_TYPES
-from shipvib_control.bag.cdr import MARKER_ARRAY_TYPE, STAMPED_TYPES, TYPESTORE, first_marker_stamp_ns, stamp_ns_of_cdr
+from shipvib_control.bag.cdr import STAMPED_TYPES, TYPESTORE, own_stamp_ns
 from shipvib_control.bag.metadata import RECORDER_KEY, SYNTHESISED_KEY, set_ros_distro, tool_description
 from shipvib_control.bag.tf import PoseTransforms, static_transforms
 
@@ -93,23 +93,18 @@ class BagSink:
             self.synthesise(TF_STATIC, 0, static_transforms())
             self._synthesised[TF] = None
 
-    def write(self, topic: str, data: bytes) -> None:
-        """Record one serialized message of ``topic``."""
+    def write(self, topic: str, data: bytes) -> int | None:
+        """Record one serialized message of ``topic``; its bag time [ns], None for a header-less one still waiting."""
         if topic in STAMP_SIBLING:
             self._waiting[topic].append(bytes(data))
             self._flush(topic)
-            return
+            return None
         msgtype = TOPIC_TYPES[topic]
+        stamp = own_stamp_ns(msgtype, data)
         if msgtype in STAMPED_TYPES:
-            stamp = stamp_ns_of_cdr(data)
             self._stamps[topic].append(stamp)
-        elif msgtype == MARKER_ARRAY_TYPE:
-            stamp = first_marker_stamp_ns(data)
-            stamp = self.last_stamp_ns if stamp is None else stamp
-        elif topic in self._at_zero:
-            stamp = 0
-        else:
-            stamp = self.last_stamp_ns
+        if stamp is None:
+            stamp = 0 if topic in self._at_zero else self.last_stamp_ns
         self._put(topic, stamp, data)
         transform = self._transforms.message(topic, data) if self._transforms is not None else None
         if transform is not None:
@@ -117,6 +112,7 @@ class BagSink:
         for child, sibling in STAMP_SIBLING.items():
             if sibling == topic and self._waiting[child]:
                 self._flush(child)
+        return stamp
 
     def _flush(self, topic: str) -> None:
         stamps = self._stamps[STAMP_SIBLING[topic]]

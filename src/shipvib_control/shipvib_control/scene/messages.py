@@ -8,15 +8,16 @@ time) only gets its new stamp.
 from __future__ import annotations
 
 import numpy as np
-from geometry_msgs.msg import Point, PoseStamped
+from geometry_msgs.msg import Point
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import Marker, MarkerArray
 
 from shipvib_common import contract
 from shipvib_common.multiarray import table_of
-from shipvib_common.pose import pose_of, stamp_from_ns
-from shipvib_common.rotation import rotation_matrix
+from shipvib_common.pose import stamp_from_ns
+from shipvib_common.rotation import euler_from_quaternion, rotation_matrix
+from shipvib_control.bag.cdr import pose_of_cdr
 from shipvib_control.scene.markers import Shape
 
 MARKER_TYPES = {"cube": Marker.CUBE, "cylinder": Marker.CYLINDER, "line_strip": Marker.LINE_STRIP,
@@ -25,8 +26,8 @@ MARKER_TYPES = {"cube": Marker.CUBE, "cylinder": Marker.CYLINDER, "line_strip": 
 
 def platform_of(raw: bytes) -> tuple[np.ndarray, np.ndarray]:
     """Position [m] and top -> base rotation matrix of a serialized /platform/pose."""
-    position, rpy = pose_of(deserialize_message(raw, PoseStamped))
-    return position, rotation_matrix(*rpy)
+    _, _, position, quaternion = pose_of_cdr(raw)
+    return np.array(position), rotation_matrix(*euler_from_quaternion(quaternion))
 
 
 def eta_of(raw: bytes) -> np.ndarray:

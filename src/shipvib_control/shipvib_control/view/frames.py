@@ -7,7 +7,7 @@ world -> ship_point, platform_base -> platform_top, platform_base -> platform_re
 gives ship_point (at the default point 0 0 0 it is the frame ``ship``): it does not know
 ship_motion's parameters.
 
-A pose is read straight from its CDR bytes (:func:`pose_of_cdr`): the live view forwards the bytes
+A pose is read straight from its CDR bytes (``bag.cdr.pose_of_cdr``): the live view forwards the bytes
 unchanged and needs only the stamp, the frame and the pose.
 """
 
@@ -16,19 +16,8 @@ from __future__ import annotations
 from foxglove.messages import FrameTransform, FrameTransforms, Quaternion, Timestamp, Vector3
 
 from shipvib_common.constants import NS_PER_S
-from shipvib_control.bag.cdr import POSE_VALUES, pose_layout, stamp_ns_of_cdr
+from shipvib_control.bag.cdr import pose_of_cdr
 from shipvib_control.bag.tf import POSE_CHILD_FRAMES, STATIC_FRAMES
-
-
-def pose_of_cdr(data: bytes) -> tuple[int, str, tuple[float, float, float], tuple[float, float, float, float]]:
-    """Stamp [ns], frame_id, position [m] and quaternion [x, y, z, w] of a little-endian CDR PoseStamped.
-
-    The layout is :func:`shipvib_control.bag.cdr.pose_layout`'s; the frame_id's bytes start at offset 16
-    (after the encapsulation header, the Time and its uint32 length) and end with a NUL.
-    """
-    header_end, values = pose_layout(data)
-    x, y, z, qx, qy, qz, qw = POSE_VALUES.unpack_from(data, values)
-    return stamp_ns_of_cdr(data), bytes(data[16:header_end - 1]).decode(), (x, y, z), (qx, qy, qz, qw)
 
 
 def transform(t_ns: int, parent: str, child: str, position: tuple, quaternion: tuple = (0.0, 0.0, 0.0, 1.0)

@@ -1,8 +1,8 @@
 """The log time of each forwarded message: the sample's simulation time, read from the CDR bytes.
 
-The bag's rule (``shipvib_control.bag.sink``): a message whose first field is a Time (a header
-stamp, or /clock's time; ``STAMPED_TYPES``) is logged at that time, a MarkerArray at its first
-marker's stamp, the k-th message of a header-less Float64MultiArray topic at the stamp of the k-th
+The bag's rule (``shipvib_control.bag.sink``): a message that carries its own time
+(``bag.cdr.own_stamp_ns``: a header stamp, /clock's time, a MarkerArray's first marker's stamp) is
+logged at it, the k-th message of a header-less Float64MultiArray topic at the stamp of the k-th
 message of its partner (``STAMP_SIBLING``: the stamped topic the same node publishes with it, for
 the same sample), anything else (latched set-up data, /shipvib/run_complete) at the latest
 simulation time seen. So a live view's times are the bag's, not wall-clock arrival times.
@@ -23,11 +23,10 @@ overflowing) or joined them m messages apart, their pairs are m samples off from
 from __future__ import annotations
 
 from shipvib_common.contract import STAMP_SIBLING
-from shipvib_control.bag.cdr import MARKER_ARRAY_TYPE, STAMPED_TYPES, first_marker_stamp_ns, stamp_ns_of_cdr
+from shipvib_control.bag.cdr import own_stamp_ns
 
 #: A message ready to be logged: its topic, its bytes and its log time [ns].
 Timed = tuple[str, bytes, int]
-_STAMPED = frozenset(STAMPED_TYPES)
 
 
 def _forget_up_to(by_count: dict[int, object], last: int) -> list:
@@ -65,14 +64,8 @@ class LogTimes:
         k = self._counts[topic] = self._counts[topic] + 1
         if topic in self._partner:
             return self._pair(topic, k, data)
-        kind = self._types[topic]
-        if kind in _STAMPED:
-            t_ns = stamp_ns_of_cdr(data)
-        elif kind == MARKER_ARRAY_TYPE:
-            t_ns = first_marker_stamp_ns(data)
-            t_ns = self.now_ns if t_ns is None else t_ns
-        else:
-            t_ns = self.now_ns
+        t_ns = own_stamp_ns(self._types[topic], data)
+        t_ns = self.now_ns if t_ns is None else t_ns
         ready = [self._at(topic, data, t_ns)]
         if topic in self._children:
             self._latest[topic] = t_ns
