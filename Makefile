@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 
 # The variables `make run` takes (README "Recipes"; each maps to a launcher option, `shipvib-run --help`).
 # A variable on the command line that is not listed here is refused, with the closest name.
-RUN_VARS := CASE LEVEL HS TP HEADING SPECTRUM SPREADING DURATION SEED MODE CONTROLLER CONDITIONER PAYLOAD PARAMS POINT MOTION CONVENTION ANGLES BAG VIEW
+RUN_VARS := CASE LEVEL VESSEL MODEL HS TP HEADING SPECTRUM SPREADING DURATION SEED MODE CONTROLLER CONDITIONER PAYLOAD PARAMS POINT MOTION CONVENTION ANGLES BAG VIEW
 MAKE_VARS := $(RUN_VARS) PYTHON
 given := $(foreach v,$(.VARIABLES),$(if $(filter command line,$(origin $(v))),$(v)))
 unknown := $(filter-out $(MAKE_VARS),$(given))
@@ -23,7 +23,8 @@ $(error VIEW must be empty, 0 or 1, got '$(VIEW)')
 endif
 
 CASE     ?= 1
-RUN_ARGS  = --case $(CASE) $(if $(LEVEL),--level $(LEVEL)) $(if $(HS),--hs $(HS)) $(if $(TP),--tp $(TP)) \
+RUN_ARGS  = --case $(CASE) $(if $(LEVEL),--level $(LEVEL)) $(if $(VESSEL),--vessel $(VESSEL)) \
+            $(if $(MODEL),--model $(MODEL)) $(if $(HS),--hs $(HS)) $(if $(TP),--tp $(TP)) \
             $(if $(HEADING),--heading $(HEADING)) $(if $(SPECTRUM),--spectrum $(SPECTRUM)) \
             $(if $(SPREADING),--spreading $(SPREADING)) $(if $(DURATION),--duration $(DURATION)) \
             $(if $(SEED),--seed $(SEED)) $(if $(MODE),--mode $(MODE)) $(foreach f,$(PARAMS),--params $(f)) \

@@ -24,6 +24,7 @@ setup(
             'shipvib-offline = shipvib_control.graph.offline:main',
             'shipvib-run = shipvib_control.graph.launcher:main',
             'shipvib-motion = shipvib_control.motion.cli:main',
+            'shipvib-ship = shipvib_control.seakeeping.cli:main',
             'shipvib-play = shipvib_control.bag.player:main',
             'scene = shipvib_control.scene.scene_node:main',
             'live_view = shipvib_control.view.live_view:main',

@@ -13,6 +13,10 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>shipvib_common</exec_depend>
+  <!-- hydrodynamic databases (netCDF via xarray); Capytaine only to regenerate them (requirements.txt) -->
+  <exec_depend>python3-xarray</exec_depend>
+  <exec_depend>python3-pandas</exec_depend>
+  <exec_depend>python3-netcdf4</exec_depend>
 
   <test_depend>python3-scipy</test_depend>
   <test_depend>python3-pytest</test_depend>

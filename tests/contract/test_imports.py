@@ -51,3 +51,29 @@ def test_a_core_module_imports_no_ros(module):
             "or m.split('.')[0].endswith(('_msgs', '_interfaces'))); print(bad); sys.exit(bool(bad))")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60)
     assert result.returncode == 0, f"{module} pulls in {result.stdout.strip()} {result.stderr[-500:]}"
+
+
+#: Which of the five packages each may import (docs/architecture.md "Packages and dependency direction").
+ALLOWED = {
+    "shipvib_common": {"shipvib_common"},
+    "shipvib_waves": {"shipvib_common", "shipvib_waves"},
+    "shipvib_ship": {"shipvib_common", "shipvib_ship"},
+    "shipvib_platform": {"shipvib_common", "shipvib_platform"},
+    "shipvib_control": set(PACKAGES),
+}
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_the_dependency_direction_holds_in_every_import_even_a_deferred_one(package):
+    import ast
+
+    found = {}
+    for path in sorted((ROOT / "src" / package / package).rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
+                [node.module or ""] if isinstance(node, ast.ImportFrom) and node.level == 0 else []
+            for name in names:
+                top = name.split(".")[0]
+                if top in PACKAGES and top not in ALLOWED[package]:
+                    found.setdefault(str(path.relative_to(ROOT)), []).append(name)
+    assert not found, f"{package} imports what it must not: {found}"

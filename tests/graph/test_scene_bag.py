@@ -92,7 +92,7 @@ def test_the_bag_holds_one_scene_per_due_pose_each_with_its_own_sample_s_sea(run
 
 def test_a_replay_as_the_launcher_configures_it_has_the_same_scenes_without_the_sea(run, tmp_path):
     bag, recorded = run
-    args = argparse.Namespace(replay=bag, case=None, level=None, duration=None)
+    args = argparse.Namespace(replay=bag, case=None, level=None, vessel=None, duration=None)
     ((name, comment, sections),) = launcher._replay_sources(args, REPLAY_GRAPH).generated
     assert sections["scene"]["waves"] is False  # not the run's stored true
     replay_file = tmp_path / f"{name}.yaml"

@@ -1,8 +1,7 @@
 """ship_motion latches /ship/hull_box: the box hull of its ShipConfig (length, beam, height, KG), once."""
 
 import numpy as np
-from rclpy.experimental import EventsExecutor
-from rclpy.node import Node
+from harness import latched_messages
 from rclpy.parameter import Parameter
 from std_msgs.msg import Float64MultiArray
 
@@ -16,24 +15,12 @@ HULL = {"length_m": 120.0, "beam_m": 18.0, "height_m": 11.0, "kg_m": 4.5, "mass_
 
 def test_ship_motion_latches_the_hull_box_of_its_config(context):
     node = ShipMotionNode(context=context, parameter_overrides=[Parameter(k, value=v) for k, v in HULL.items()])
-    late = Node("late_subscriber", context=context)  # joins after the one publish: latched, it still gets it
-    got: list[Float64MultiArray] = []
-    late.create_subscription(Float64MultiArray, contract.HULL_BOX, got.append, LATCHED_QOS)
-    executor = EventsExecutor(context=context)
     try:
-        for n in (node, late):
-            executor.add_node(n)
-        for _ in range(100):  # until it is in (each spin returns as soon as a message is handled)
-            if got:
-                break
-            executor.spin_once(timeout_sec=0.1)
-        (msg,) = got
+        (msg,) = latched_messages(context, node, contract.HULL_BOX, Float64MultiArray)  # a late subscriber's
         (publisher,) = [p for p in node.publishers if p.topic_name == contract.HULL_BOX]
         assert publisher.qos_profile.durability == LATCHED_QOS.durability and publisher.qos_profile.depth == 1
         assert [(d.label, d.size) for d in msg.layout.dim] == [(",".join(contract.HULL_BOX_FIELDS), 4), ("hull", 1)]
         np.testing.assert_array_equal(table_of(msg, contract.HULL_BOX_FIELDS)[:, 0],
                                       [HULL["length_m"], HULL["beam_m"], HULL["height_m"], HULL["kg_m"]])
     finally:
-        executor.shutdown()
-        late.destroy_node()
         node.destroy_node()

@@ -58,6 +58,14 @@ SHIP_POINT_TOPICS = (SHIP_POINT_POSE, SHIP_POINT_TWIST, SHIP_POINT_ACCEL)
 
 HULL_POINT_FIELDS = ("x_m", "y_m")
 
+#: Latched Float64MultiArray, published once by wave_generator: the sea's harmonic components, one item per
+#: component (item label ``component``), so a ship model can synthesise its own wave loads. Rows: angular
+#: frequency [rad/s], wave number [rad/m], direction of travel (world ENU, CCW from +x = the ship's mean
+#: heading) [rad], amplitude [m], phase [rad] and the start-up ramp [s] (the same in every column):
+#: eta(x, y, t) = r(t) sum_i a_i cos(omega_i t - k_i (x cos mu_i + y sin mu_i) + eps_i), r the ramp factor.
+WAVE_COMPONENTS = "/waves/components"
+WAVE_COMPONENT_FIELDS = ("omega_rad_s", "k_rad_m", "direction_rad", "amplitude_m", "phase_rad", "ramp_s")
+
 # What a ROS user looks at: typed and named leg data, the tracking error, a 3D scene and TF.
 JOINT_STATES = "/platform/joint_states"  # sensor_msgs/JointState: the legs, stamped like /platform/pose
 #: Joint names of /platform/joint_states: position = leg length [m], velocity [m/s], effort = the force the
@@ -97,6 +105,7 @@ TOPIC_TYPES = {
     PLATFORM_POSE: "geometry_msgs/msg/PoseStamped",
     LEG_STATE: "std_msgs/msg/Float64MultiArray",
     HULL_POINTS: "std_msgs/msg/Float64MultiArray",
+    WAVE_COMPONENTS: "std_msgs/msg/Float64MultiArray",
     RUN_COMPLETE: "std_msgs/msg/UInt64",
     RUN_PARAMETERS: "std_msgs/msg/String",
     SHIP_POINT_POSE: "geometry_msgs/msg/PoseStamped",
@@ -115,7 +124,7 @@ TOPIC_TYPES = {
 SYNTHESISED_TOPICS = (RUN_PARAMETERS, TF, TF_STATIC)
 #: Recorded topics with one message that late subscribers still get (LATCHED_QOS; in the bag at t = 0 but the
 #: run's end).
-LATCHED_TOPICS = frozenset({HULL_POINTS, HULL_BOX, RUN_COMPLETE, RUN_PARAMETERS, TF_STATIC})
+LATCHED_TOPICS = frozenset({HULL_POINTS, WAVE_COMPONENTS, HULL_BOX, RUN_COMPLETE, RUN_PARAMETERS, TF_STATIC})
 
 #: The seven contract topics, the three of the point on board, the conditioner's account, the joint states and
 #: the tracking error carry one message per sample of a run.

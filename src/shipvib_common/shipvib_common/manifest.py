@@ -126,14 +126,14 @@ GRAPH: tuple[NodeSpec, ...] = (
     NodeSpec(
         "ship_motion", "shipvib_ship", "ship_motion", "shipvib_ship.ship_motion:ShipMotionNode",
         ("shipvib_ship.config:ShipConfig",),
-        inputs=(contract.CLOCK, contract.WAVE_ELEVATION),
+        inputs=(contract.CLOCK, contract.WAVE_ELEVATION, contract.WAVE_COMPONENTS),
         outputs=(contract.SHIP_POSE, *contract.SHIP_POINT_TOPICS, contract.HULL_POINTS, contract.HULL_BOX),
     ),
     NodeSpec(
         "wave_generator", "shipvib_waves", "wave_generator", "shipvib_waves.wave_generator:WaveGenerator",
         ("shipvib_waves.config:SeaConfig", "shipvib_waves.timing:RunConfig"),
         inputs=(contract.HULL_POINTS, contract.RECORDER_READY, contract.PLATFORM_POSE, contract.RECORDED),
-        outputs=(contract.CLOCK, contract.WAVE_ELEVATION, contract.RUN_COMPLETE),
+        outputs=(contract.CLOCK, contract.WAVE_ELEVATION, contract.WAVE_COMPONENTS, contract.RUN_COMPLETE),
     ),
 )
 

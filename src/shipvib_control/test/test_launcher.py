@@ -91,6 +91,34 @@ def test_a_plan_names_the_run_after_its_sea_and_writes_what_every_node_reads(wor
     assert p.env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST" and p.env["ROS_LOG_DIR"] == str(p.run_dir / "ros")
 
 
+def test_a_vessel_sets_ship_motions_hull_and_database_and_a_model_selects_the_ship(workspace):
+    from shipvib_ship.config import ShipConfig
+    from shipvib_ship.vessels import database_path, vessel
+
+    run = plan(workspace, "--vessel", "cargo120", "--model", "bem", "--params", str(write_ship(workspace, kg_m=5.7)))
+    assert [f.name for f in run.param_files] == ["graph.yaml", "case1.yaml", "vessel.yaml", "ship.yaml",
+                                                 "overrides.yaml"]
+    ship = config_of(check_param_files(run.param_files), ShipConfig)
+    expected = ShipConfig(**{**vessel("cargo120").parameters(), "model": "bem", "kg_m": 5.7})  # --params wins
+    assert ship == expected and ship.hydro_database == str(database_path("cargo120"))
+    with pytest.raises(SystemExit):  # argparse: not a vessel of the catalogue
+        plan(workspace, "--vessel", "titanic")
+    with pytest.raises(ConfigError, match=r"^--model 'cfd': model must be one of waterplane, bem, rao"):
+        plan(workspace, "--model", "cfd")
+    # the database is read and checked against the ship before any node starts, and no run directory is left
+    with pytest.raises(ConfigError, match=r"mass_kg = 3e\+06 kg differs from the database's mass"):
+        plan(workspace, "--model", "bem", "--params", str(write_ship(workspace, mass_kg=3.0e6)))
+    with pytest.raises(ConfigError, match=r"hydro_database: no such file '/nonexistent.nc'"):
+        plan(workspace, "--model", "rao", "--params", str(write_ship(workspace, hydro_database="/nonexistent.nc")))
+    assert [p.name for p in (workspace.parent / "log").iterdir()] == [run.run_dir.name]
+
+
+def write_ship(workspace, **values) -> Path:
+    path = workspace / "ship.yaml"
+    path.write_text(yaml.safe_dump({"ship_motion": {"ros__parameters": values}}))
+    return path
+
+
 def test_ros2_run_is_used_when_there_is_one(workspace, tmp_path):
     bin_dir = tmp_path / "bin"
     bin_dir.mkdir()

@@ -50,6 +50,17 @@ class ShipConfig(Config):
                                     low=1.0, high=1.0e5)
     mooring_damping_ratio: float = param(0.5, "surge, sway, yaw damping, fraction of the mooring critical [-]",
                                          low=0.0, high=2.0)
+    model: str = param("waterplane", "ship model: waterplane (box hull, Froude-Krylov on the waterplane), bem "
+                       "(Cummins' equation on a hydrodynamic database) or rao (RAOs of a database times the wave "
+                       "components)", choices=("waterplane", "bem", "rao"))
+    hydro_database: str = param("", "bem and rao: the hydrodynamic database (Capytaine netCDF .nc, WAMIT .1/.3/.hst "
+                                "or an RAO table .csv; docs/hydrodynamics.md); empty: the seed box hull's packaged "
+                                "database")
+    viscous_roll_damping_ratio: float = param(0.02, "bem and rao: linear viscous roll damping added to the "
+                                              "radiation damping, fraction of critical [-]", low=0.0, high=2.0)
+    quadratic_roll_damping: float = param(0.69, "bem: quadratic roll damping B44q / (rho V B^2) [-], moment "
+                                          "-B44q |p| p (seed: the sharp-cornered box's eddy damping, Ikeda et al. "
+                                          "1993; docs/hydrodynamics.md)", low=0.0, high=10.0)
     point_m: tuple = point_param()
 
     def check(self) -> None:

@@ -166,6 +166,11 @@ class ShipMotion:
                           rotate(dp, dq, ds))
 
     @property
+    def cg_above_waterline_m(self) -> float:
+        """Height of the CG above the still waterline at rest [m]: KG - T."""
+        return -self.hull.z_waterplane_m
+
+    @property
     def time_s(self) -> float:
         """Simulated time [s] since the last ``reset``."""
         return self._time_s

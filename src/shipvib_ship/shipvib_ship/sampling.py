@@ -19,7 +19,7 @@ import numpy as np
 
 from shipvib_common.lever_arm import point_motion_rows
 from shipvib_common.rotation import rotation_rows
-from shipvib_ship.motion import ShipMotion
+from shipvib_ship.models import ShipModel
 
 
 class PointMotion(NamedTuple):
@@ -33,13 +33,13 @@ class PointMotion(NamedTuple):
 
 
 class SampledShip:
-    """Per-sample driver of :class:`ShipMotion` (world pose of the CG at each sample, motion of the point on board)."""
+    """Per-sample driver of a ship model (world pose of the CG at each sample, motion of the point on board)."""
 
-    def __init__(self, motion: ShipMotion) -> None:
+    def __init__(self, motion: ShipModel) -> None:
         self.motion = motion
         # World ENU origin on the still-water surface above the mean CG position:
         # the CG rests KG - T above the water plane.
-        self._rest = np.array([0.0, 0.0, -motion.hull.z_waterplane_m])
+        self._rest = np.array([0.0, 0.0, motion.cg_above_waterline_m])
         self._point = tuple(motion.config.point_m)
         self._wave: np.ndarray | None = None
         self._t_ns = 0

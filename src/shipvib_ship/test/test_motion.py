@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from shipvib_common.contract import WAVE_FIELDS
+from shipvib_common.harmonics import harmonic_amplitude
 from shipvib_ship.config import ShipConfig
 from shipvib_ship.motion import ShipMotion
 
@@ -120,11 +121,9 @@ def test_mooring_period(dof):
 
 
 def _steady_amplitude(t, x, omega, t_from):
-    """Complex amplitude X of x ~ Re(X exp(i omega t)) + c, least squares over t >= t_from."""
+    """Complex amplitude X of x ~ Re(X exp(i omega t)) + c over t >= t_from (``harmonics.harmonic_amplitude``)."""
     sel = t >= t_from
-    basis = np.stack([np.cos(omega * t[sel]), -np.sin(omega * t[sel]), np.ones(sel.sum())], axis=1)
-    coef, *_ = np.linalg.lstsq(basis, x[sel], rcond=None)
-    return coef[0] + 1j * coef[1]
+    return harmonic_amplitude(t[sel], x[sel], omega)
 
 
 @pytest.mark.parametrize("wavelength_m", [2000.0, 300.0])

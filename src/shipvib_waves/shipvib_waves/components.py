@@ -19,8 +19,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy import fft as sp_fft
 
+from shipvib_common.ramp import ramp_factor
 from shipvib_waves.evaluator import PointEvaluator
-from shipvib_waves.ramp import ramp_factor
 
 _DIRECT_CHUNK = 1 << 21  # max (samples x components) per block of the direct sum
 
@@ -52,6 +52,11 @@ class WaveComponents:
     phase_rad: np.ndarray
     ramp_s: float = 0.0
     info: dict = field(default_factory=dict, compare=False)
+
+    def table(self) -> np.ndarray:
+        """The (6, K) table of /waves/components, rows in ``contract.WAVE_COMPONENT_FIELDS`` order."""
+        return np.vstack([self.omega_rad_s, self.k_rad_m, self.direction_rad, self.amplitude_m, self.phase_rad,
+                          np.full(self.n_components, float(self.ramp_s))])
 
     @property
     def n_components(self) -> int:

@@ -18,9 +18,9 @@ import math
 
 import numpy as np
 
+from shipvib_common.dispersion import wavenumber
 from shipvib_waves.components import WaveComponents
 from shipvib_waves.constants import GRAVITY_M_S2
-from shipvib_waves.dispersion import wavenumber
 from shipvib_waves.moments import Density, energy_quantiles
 
 FREQUENCY_SAMPLINGS = ("random-in-bin", "equal-energy")

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from shipvib_common.contract import WAVE_FIELDS
-from shipvib_waves.ramp import ramp_factor
+from shipvib_common.ramp import ramp_factor
 
 #: Row order of ``PointEvaluator.evaluate``: eta [m], d(eta)/dt [m/s], d(eta)/dx [-], d(eta)/dy [-].
 FIELDS = WAVE_FIELDS

@@ -4,7 +4,8 @@ Parameters: the fields of :class:`SeaConfig` (spectrum, Hs, Tp or level, spreadi
 direction, depth, seed, components, ramp) and of :class:`RunConfig` (mode, sample
 rate, duration, real-time factor, whether to wait for the recorder). It samples the sea
 at the hull points latched by ship_motion on /ship/hull_points, then publishes sample k
-(/clock, then /waves/elevation). In realtime, it sends sample 0 and starts the wall clock
+(/clock, then /waves/elevation). At start it latches the sea's components on /waves/components (a
+ship model that synthesises its own wave loads reads them). In realtime, it sends sample 0 and starts the wall clock
 once sample 0's platform pose is back (a link that matched late would otherwise lose the
 samples beyond its history). In lockstep, it keeps ``lockstep_window`` samples in
 flight: sample k + W goes out once the platform pose of sample k is back (and, with
@@ -54,6 +55,8 @@ class WaveGenerator(Node):
         self.clock_pub = self.create_publisher(Clock, contract.CLOCK, DATA_QOS)
         self.wave_pub = self.create_publisher(Float64MultiArray, contract.WAVE_ELEVATION, DATA_QOS)
         self.complete_pub = self.create_publisher(UInt64, contract.RUN_COMPLETE, LATCHED_QOS)
+        self.components_pub = self.create_publisher(Float64MultiArray, contract.WAVE_COMPONENTS, LATCHED_QOS)
+        self.components_pub.publish(labelled_table(self.field.table(), contract.WAVE_COMPONENT_FIELDS, "component"))
         self.create_subscription(Float64MultiArray, contract.HULL_POINTS, self.on_hull_points, LATCHED_QOS)
         self.create_subscription(Bool, contract.RECORDER_READY, self.on_recorder_ready, LATCHED_QOS)
         self.create_subscription(PoseStamped, contract.PLATFORM_POSE, self.on_platform_pose, DATA_QOS)

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from shipvib_common.contract import WAVE_FIELDS
+from shipvib_common.ramp import ramp_factor
 from shipvib_waves.config import SeaConfig
 from shipvib_waves.evaluator import FIELDS
-from shipvib_waves.ramp import ramp_factor
 from shipvib_waves.synthesis import build_wave_field
 
 RNG = np.random.default_rng(20240611)

@@ -1,14 +1,16 @@
 """``shipvib-run``: start the graph of the manifest, one process per node, and supervise the run.
 
-    shipvib-run [--case 1|2] [--level 0-9] [--hs M] [--tp S] [--heading DEG] [--spectrum NAME]
-                [--spreading NAME] [--duration S] [--seed N] [--mode lockstep|realtime]
+    shipvib-run [--case 1|2] [--level 0-9] [--vessel NAME] [--model waterplane|bem|rao]
+                [--hs M] [--tp S] [--heading DEG] [--spectrum NAME] [--spreading NAME]
+                [--duration S] [--seed N] [--mode lockstep|realtime]
                 [--controller pid|feedforward] [--payload KG]
                 [--replay BAG | --motion CSV [--convention ned-frd|enu-flu] [--angles deg|rad]]
                 [--params FILE]... [--bag DIR] [--view [0|1]] [--view-port PORT] [--report]
                 [--print-commands] [--workspace DIR] [--log-dir DIR]
 
 Parameters come from the workspace's ``params/graph.yaml`` and ``params/case<N>.yaml``, then the
-``--level`` reset (the level's own Hs and modal Tp replace the case's), the ``--params`` files,
+``--level`` reset (the level's own Hs and modal Tp replace the case's), the ``--vessel`` (its hull, mass
+and database: ``shipvib_ship.vessels``), the ``--params`` files,
 and last the options, each mapped to its parameter in :data:`OPTIONS` and written to a
 parameter file in the run's directory, ``log/<run-id>/`` (the nodes' ROS logs go there too).
 Everything is checked before any node starts (a bad value or a misspelt name: one line, exit
@@ -59,6 +61,9 @@ from shipvib_control.graph.domain import domain_environment
 from shipvib_control.graph.supervisor import Supervisor
 from shipvib_control.motion.record import ANGLE_UNITS, CONVENTIONS, DEFAULT_ANGLES, DEFAULT_CONVENTION
 from shipvib_control.view.config import ViewConfig
+from shipvib_ship.config import ShipConfig
+from shipvib_ship.models import load_ship_database
+from shipvib_ship.vessels import VESSELS, vessel
 from shipvib_waves.config import SeaConfig
 
 PROG = "shipvib-run"
@@ -91,6 +96,8 @@ OPTIONS: tuple[Option, ...] = (
     Option("--duration", "duration_s", "simulated duration [s] (a replay: how much of the bag)", "DURATION"),
     Option("--seed", "seed", "seed of the random wave phases", "SEED"),
     Option("--mode", "mode", "lockstep (sim time, lossless) or realtime (wall-paced)", "MODE"),
+    Option("--model", "model", "ship model: waterplane (the paper's box hull), bem (Cummins' equation on a "
+           "hydrodynamic database) or rao (the database's RAOs)", "MODEL"),
     Option("--point", "point_m", "point on board whose motion the platform reproduces: 'X Y Z' [m] in the ship "
            "body frame (FLU: x forward, y port, z up) from the CG", "POINT"),
     Option("--controller", "controller", "leg controller: pid (the seed's) or feedforward (model-based)",
@@ -102,7 +109,8 @@ OPTIONS: tuple[Option, ...] = (
     Option("--bag", "bag_path", "bag directory to create (default: bags/run-<UTC time>-<sea>)"),
 )
 #: Make variables of the launcher's own options (the others are in OPTIONS).
-LAUNCHER_MAKE_VARIABLES = {"CASE": "--case", "LEVEL": "--level", "PARAMS": "--params", "BAG": "--replay",
+LAUNCHER_MAKE_VARIABLES = {"CASE": "--case", "LEVEL": "--level", "VESSEL": "--vessel", "PARAMS": "--params",
+                           "BAG": "--replay",
                            "MOTION": "--motion", "CONVENTION": "--convention", "ANGLES": "--angles", "VIEW": "--view"}
 #: ``--view-port``: the live view's parameter, for a run with ``--view`` only (so not in OPTIONS).
 VIEW_PORT = Option("--view-port", "port", "--view: the live view's TCP port")
@@ -190,6 +198,9 @@ def parse_args(argv: list[str] | None, graph: tuple[NodeSpec, ...] = GRAPH) -> a
     parser.add_argument("--case", default="1", help="seed case: params/case<N>.yaml (1 head sea, 2 beam sea)")
     parser.add_argument("--level", type=int, choices=range(10), metavar="0-9",
                         help="WMO sea state: the level's Hs and modal Tp replace the case's")
+    parser.add_argument("--vessel", choices=tuple(VESSELS), metavar="NAME",
+                        help=f"the ship: one of {', '.join(VESSELS)} (seed: the paper's box hull, the default); "
+                        "sets ship_motion's hull, mass and hydrodynamic database (docs/hydrodynamics.md)")
     known = declared_specs(graph)
     for option in OPTIONS:
         spec = known[option.parameter]
@@ -273,6 +284,8 @@ def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
     head = [workspace / "params" / "graph.yaml", *sources.files]
     generated = [(comment, sections) for _, comment, sections in sources.generated]
     configs = check_param_files([*head, *generated, *extra, ("the options", override_sections(values, graph))], graph)
+    if any(n.name == "ship_motion" for n in graph):  # bem, rao: the database read and checked before any node
+        load_ship_database(config_of(configs, ShipConfig))
     view = config_of(configs, ViewConfig) if LIVE_VIEW in graph else None
     if view is not None and not args.print_commands:  # only printing: the port may be busy now
         check_port_free(view)
@@ -359,6 +372,10 @@ def _sea_sources(args: argparse.Namespace, workspace: Path, graph: tuple[NodeSpe
     if args.level is not None:
         level = {"level": args.level, "hs_m": 0.0, "tp_s": 0.0}
         generated.append(("level", "--level: the level's Hs and modal Tp", override_sections(level, graph)))
+    if args.vessel is not None:
+        ship = vessel(args.vessel).parameters()
+        generated.append(("vessel", f"--vessel {args.vessel}: its hull, mass and hydrodynamic database",
+                          override_sections(ship, graph)))
     return Sources("run", [case_file], generated, lambda configs: config_of(configs, SeaConfig).label(),
                    lambda configs: config_of(configs, SeaConfig).describe())
 
@@ -372,7 +389,7 @@ def _replay_sources(args: argparse.Namespace, graph: tuple[NodeSpec, ...]) -> So
     no sea (``waves: false``, not the run's stored value; ``--params`` may still say true: its scenes then go
     without the sea at the player's /shipvib/run_complete).
     """
-    for flag in ("case", "level"):
+    for flag in ("case", "level", "vessel"):
         if getattr(args, flag) not in (None, "1"):
             raise ConfigError(f"--{flag}: not for a replay (the motion comes from the bag)")
     source = args.replay.absolute()

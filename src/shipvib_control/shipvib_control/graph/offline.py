@@ -31,7 +31,8 @@ from shipvib_platform.geometry import emotion_1500
 from shipvib_platform.pid import PidGains
 from shipvib_platform.sampling import PlantSettings, build_plant
 from shipvib_ship.config import ShipConfig
-from shipvib_ship.motion import ShipMotion
+from shipvib_ship.excitation import SeaComponents
+from shipvib_ship.models import build_ship_model, hull_points
 from shipvib_ship.sampling import PointMotion, SampledShip
 from shipvib_waves.config import SeaConfig
 from shipvib_waves.synthesis import build_wave_field
@@ -77,9 +78,10 @@ class GraphConfig:
 def run_offline(config: GraphConfig) -> RunRecord:
     """All samples of a run, computed in one process."""
     run = config.run
-    ship = SampledShip(ShipMotion(config.ship))
-    x_m, y_m, _ = ship.motion.sample_points()
-    waves = build_wave_field(config.sea).point_evaluator(x_m, y_m)
+    field = build_wave_field(config.sea)
+    ship = SampledShip(build_ship_model(config.ship, SeaComponents.from_rows(field.table())))
+    x_m, y_m, _ = hull_points(config.ship)
+    waves = field.point_evaluator(x_m, y_m)
     conditioner = Conditioner(config.conditioner, emotion_1500().geometry, config.limits, config.envelope)
     plant = build_plant(config.gains, config.plant, config.limits, config.drive, config.control)
     n = run.n_samples
@@ -140,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
         start = time.perf_counter()
         record = run_offline(config)
         wall_s = time.perf_counter() - start
-        x_m, y_m, _ = ShipMotion(config.ship).sample_points()
+        x_m, y_m, _ = hull_points(config.ship)
         info = RunInfo.from_sections(resolved_sections(node_configs), name="offline", sea=record.sea,
                                      hull_points_m=np.vstack([x_m, y_m]))
         stats = tracking_stats(record, settling_with_warning(float(record.t_s[-1]), args.settle, parser.prog), info)

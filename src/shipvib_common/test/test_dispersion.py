@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy import optimize
 
-from shipvib_waves.constants import GRAVITY_M_S2 as G
-from shipvib_waves.dispersion import wavenumber
+from shipvib_common.constants import STANDARD_GRAVITY_M_S2 as G
+from shipvib_common.dispersion import wavenumber
 
 
 def test_deep_water_default():

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from shipvib_waves.constants import GRAVITY_M_S2
+from shipvib_common.constants import STANDARD_GRAVITY_M_S2 as GRAVITY_M_S2
 
 _MAX_NEWTON_STEPS = 30
 

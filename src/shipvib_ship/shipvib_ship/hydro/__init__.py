@@ -1,0 +1,1 @@
+"""Hydrodynamic databases: BEM coefficients (Capytaine), WAMIT and RAO-table import, one in-memory form."""
