@@ -32,6 +32,7 @@ from scipy.optimize import brentq
 
 from shipvib_common.errors import ConfigError
 from shipvib_ship.config import ShipConfig
+from shipvib_ship.hydro.database import interpolate
 
 #: The DOF whose natural periods ``natural_periods_s`` reports (index into surge..yaw).
 RESTORED_DOFS = {"heave": 2, "roll": 3, "pitch": 4}
@@ -47,14 +48,8 @@ def _require_coefficients(database) -> None:
 
 def interpolate_coefficients(database, omega_rad_s: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """A(omega) and B(omega) interpolated linearly on the grid (clamped at its ends): each (W, 6, 6)."""
-    w_grid = np.asarray(database.omega_rad_s, float)
-    w = np.clip(np.asarray(omega_rad_s, float).reshape(-1), w_grid[0], w_grid[-1])
-    i = np.clip(np.searchsorted(w_grid, w) - 1, 0, max(w_grid.size - 2, 0))
-    if w_grid.size == 1:
-        return (np.repeat(database.added_mass, w.size, axis=0), np.repeat(database.radiation_damping, w.size, axis=0))
-    f = ((w - w_grid[i]) / (w_grid[i + 1] - w_grid[i]))[:, None, None]
-    a, b = np.asarray(database.added_mass, float), np.asarray(database.radiation_damping, float)
-    return (1 - f) * a[i] + f * a[i + 1], (1 - f) * b[i] + f * b[i + 1]
+    return (interpolate(database.omega_rad_s, np.asarray(database.added_mass, float), omega_rad_s),
+            interpolate(database.omega_rad_s, np.asarray(database.radiation_damping, float), omega_rad_s))
 
 
 def natural_frequency(database, dof: int) -> float:

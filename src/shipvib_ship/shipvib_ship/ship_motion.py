@@ -67,7 +67,7 @@ class ShipMotionNode(Node):
             return
         sea = SeaComponents.from_rows(table_of(msg, contract.WAVE_COMPONENT_FIELDS))
         model = build_ship_model(self.config, sea, self.database)
-        outside = getattr(model, "energy_outside_grid", 0.0)
+        outside = model.energy_outside_grid  # bem and rao: the sea's variance outside the database's grid
         if outside > OUTSIDE_WARNING:
             self.get_logger().warning(f"{outside:.1%} of the sea's variance lies outside the frequency grid of "
                                       f"{self.config.hydro_database or 'the seed database'}: those below it load "

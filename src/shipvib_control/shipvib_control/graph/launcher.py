@@ -284,8 +284,8 @@ def plan_run(args: argparse.Namespace, graph: tuple[NodeSpec, ...] = GRAPH,
     head = [workspace / "params" / "graph.yaml", *sources.files]
     generated = [(comment, sections) for _, comment, sections in sources.generated]
     configs = check_param_files([*head, *generated, *extra, ("the options", override_sections(values, graph))], graph)
-    if any(n.name == "ship_motion" for n in graph):  # bem, rao: the database read and checked before any node
-        load_ship_database(config_of(configs, ShipConfig))
+    for ship in (c for node in configs.values() for c in node if isinstance(c, ShipConfig)):
+        load_ship_database(ship)  # bem, rao: the hydrodynamic database read and checked before any node starts
     view = config_of(configs, ViewConfig) if LIVE_VIEW in graph else None
     if view is not None and not args.print_commands:  # only printing: the port may be busy now
         check_port_free(view)

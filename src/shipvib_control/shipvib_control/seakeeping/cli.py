@@ -184,7 +184,7 @@ def _hydro(args: argparse.Namespace) -> None:
             raise InputError(f"mesh: cannot read {args.mesh!r}: {err}") from None
         mesh, lid, cog, gyration = mesh.immersed_part(), None, args.cog, args.gyration
         symmetric = False  # a hull of the user's: the whole turn is solved
-        mass = args.mass_kg if args.mass_kg is not None else 1025.0 * mesh.volume
+        mass = args.mass_kg if args.mass_kg is not None else ShipConfig().rho_kg_m3 * mesh.volume  # floating free
     top = 180.0 if symmetric else 360.0 - args.headings
     headings = np.radians(np.arange(0.0, top + 1e-9, args.headings))
     db = compute_database(mesh, lid_mesh=lid, name=Path(args.out).stem, mass_kg=mass, cog_m=cog,

@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from shipvib_common.constants import STANDARD_GRAVITY_M_S2
 from shipvib_common.errors import ConfigError
@@ -191,25 +192,31 @@ class HydroDatabase:
                 raise ConfigError(f"{self.name}: a wave component travels at {bad:g} deg from the bow, more than "
                                   f"{math.degrees(tol):g} deg outside the database's headings {covered}")
         # each component's own heading, then its own frequency (clamped to the grid)
-        by_heading = _interp_axis(grid, table, b, axis=1) if grid.size > 1 else \
-            np.broadcast_to(table[:, 0, None, :], (w_grid.size, w.size, 6))
-        # by_heading: (W, K, 6); pick component j's column at its frequency
-        wc = np.clip(w, w_grid[0], w_grid[-1])
+        by_heading = interpolate(grid, table, b, axis=1)  # (W, K, 6): each component's own heading
+        lo, hi, f = bracket(w_grid, w)  # then each its own frequency
         columns = np.arange(w.size)
-        if w_grid.size == 1:
-            out = np.array(by_heading[0, columns, :], dtype=complex)
-        else:
-            i = np.clip(np.searchsorted(w_grid, wc) - 1, 0, w_grid.size - 2)
-            f = ((wc - w_grid[i]) / (w_grid[i + 1] - w_grid[i]))[:, None]
-            out = (1 - f) * by_heading[i, columns, :] + f * by_heading[i + 1, columns, :]
+        out = (1 - f)[:, None] * by_heading[lo, columns, :] + f[:, None] * by_heading[hi, columns, :]
         out[w > w_grid[-1] * (1 + 1e-12)] = 0.0
         return out
 
 
-def _interp_axis(grid: np.ndarray, table: np.ndarray, x: np.ndarray, axis: int) -> np.ndarray:
-    """Linear interpolation of ``table`` along ``axis`` (on ``grid``) at each x: the result's ``axis`` is len(x)."""
-    moved = np.moveaxis(table, axis, 0)  # (G, ...)
-    i = np.clip(np.searchsorted(grid, x) - 1, 0, grid.size - 2)
-    f = np.clip((x - grid[i]) / (grid[i + 1] - grid[i]), 0.0, 1.0)
+def bracket(grid: np.ndarray, x: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Linear interpolation on an increasing ``grid`` at each x, clamped to its ends: indices lo, hi and weight f.
+
+    The value at x is (1 - f) table[lo] + f table[hi]; a one-point grid gives lo = hi = 0.
+    """
+    g = np.asarray(grid, float)
+    xc = np.clip(np.asarray(x, float).reshape(-1), g[0], g[-1])
+    if g.size == 1:
+        zero = np.zeros(xc.size, int)
+        return zero, zero, np.zeros(xc.size)
+    lo = np.clip(np.searchsorted(g, xc) - 1, 0, g.size - 2)
+    return lo, lo + 1, (xc - g[lo]) / (g[lo + 1] - g[lo])
+
+
+def interpolate(grid: np.ndarray, table: np.ndarray, x: ArrayLike, axis: int = 0) -> np.ndarray:
+    """``table`` interpolated linearly along ``axis`` (on ``grid``, clamped) at each x: that axis becomes len(x)."""
+    lo, hi, f = bracket(grid, x)
+    moved = np.moveaxis(np.asarray(table), axis, 0)
     f = f.reshape((-1,) + (1,) * (moved.ndim - 1))
-    return np.moveaxis((1 - f) * moved[i] + f * moved[i + 1], 0, axis)
+    return np.moveaxis((1 - f) * moved[lo] + f * moved[hi], 0, axis)
